@@ -1,0 +1,9 @@
+# nav/: the navigation stack as pure functions and plain classes. No sockets, files, threads
+# or devices in here (tests/lint/layering_test.cc enforces the design's dependency table).
+add_library(nav_core STATIC
+  core/clock.cc
+  core/grid.cc
+  core/log.cc
+  core/pose2.cc
+)
+target_link_libraries(nav_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -1,0 +1,22 @@
+#include "server/http/request_handler.h"
+
+namespace autochair::server {
+
+Response RequestHandler::Handle(const Request& request) const {
+  const auto target = request.target();
+  const auto path = target.substr(0, target.find('?'));
+  if (path == "/livez") {
+    if (request.method() != http::verb::get && request.method() != http::verb::head) {
+      Response res = MakeErrorResponse(request, http::status::method_not_allowed,
+                                       "method_not_allowed", "/livez answers GET and HEAD only");
+      res.set(http::field::allow, "GET, HEAD");
+      return res;
+    }
+    // The process is up and its HTTP thread answers: that is all liveness means.
+    return MakeTextResponse(request, http::status::ok, "ok\n");
+  }
+  return MakeErrorResponse(request, http::status::not_found, "not_found",
+                           "no route for " + std::string(path));
+}
+
+}  // namespace autochair::server

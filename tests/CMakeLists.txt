@@ -1,0 +1,65 @@
+# Tests mirror the source tree. Labels: unit (pure code), integration (real processes and
+# sockets), lint (formatting, layering). `ctest` with no label runs them all.
+include(GoogleTest)
+
+function(autochair_gtest name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    AUTOCHAIR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    AUTOCHAIR_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+    AUTOCHAIR_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+autochair_gtest(nav_core_tests unit
+  nav/core/clock_test.cc
+  nav/core/grid_test.cc
+  nav/core/log_test.cc
+  nav/core/pose2_test.cc
+  nav/core/stamped_test.cc
+  nav/core/status_test.cc
+)
+target_link_libraries(nav_core_tests PRIVATE nav_core)
+
+autochair_gtest(maps_tests unit
+  maps/database_test.cc
+  maps/migration_test.cc
+)
+target_link_libraries(maps_tests PRIVATE maps SQLite::SQLite3)
+
+autochair_gtest(server_tests unit
+  server/app/data_dir_test.cc
+  server/config/config_test.cc
+  server/config/options_json_test.cc
+  server/http/request_handler_test.cc
+  server/runtime/lockstep_runner_test.cc
+  server/runtime/realtime_runner_test.cc
+  server/runtime/runtime_test.cc
+)
+target_link_libraries(server_tests PRIVATE server_core)
+
+autochair_gtest(bench_tests unit bench/bench_suite_test.cc)
+target_link_libraries(bench_tests PRIVATE bench_lib)
+
+autochair_gtest(lint_tests lint lint/layering_test.cc lint/layering.cc)
+
+# The benchmark tool.
+add_library(bench_lib STATIC
+  bench/bench_suite.cc
+  bench/runtime_suite.cc
+)
+target_link_libraries(bench_lib PUBLIC server_core)
+add_executable(autochair-bench bench/bench_main.cc)
+target_link_libraries(autochair-bench PRIVATE bench_lib)
+
+# Whole-program checks: the built binaries driven as a user would.
+add_test(NAME cli.autochaird COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/app/cli_test.sh
+         $<TARGET_FILE:autochaird>)
+add_test(NAME cli.autochair_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_cli_test.sh
+         $<TARGET_FILE:autochair-bench>)
+set_tests_properties(cli.autochaird cli.autochair_bench PROPERTIES LABELS integration TIMEOUT 120)
+
+add_test(NAME lint.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/check_format.sh
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(lint.clang_format PROPERTIES LABELS lint)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# autochair-bench: suite dispatch, the JSON report's shape, and bad arguments.
+set -uo pipefail
+bin=${1:?usage: bench_cli_test.sh path/to/autochair-bench}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+"$bin" --help | grep -q 'runtime' || fail "--help does not list the runtime suite"
+"$bin" runtime --ticks 20000 --repetitions 3 --seed 4 --json "$work/out.json" > "$work/table" \
+  || fail "runtime suite failed"
+grep -q 'ticks_per_s' "$work/table" || fail "table lacks ticks_per_s"
+python3 - "$work/out.json" <<'PY' || fail "JSON report has the wrong shape"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert set(r) == {"suite", "metrics", "cases"}, r
+assert r["suite"] == "runtime"
+assert r["metrics"]["ticks_per_s"] > 0
+assert isinstance(r["cases"], list)
+PY
+"$bin" nosuch 2>/dev/null && fail "unknown suite accepted"
+"$bin" runtime --bogus 1 2>/dev/null && fail "unknown option accepted"
+"$bin" runtime --ticks abc 2>/dev/null && fail "bad number accepted"
+echo '{"runtime": {"control_hz": 0}}' > "$work/bad.json"
+"$bin" runtime --config "$work/bad.json" 2>/dev/null && fail "bad config accepted"
+"$bin" runtime --ticks 1000 --repetitions 1 --json /nonexistent/dir/out.json >/dev/null 2>&1 \
+  && fail "unwritable --json accepted"
+
+if [ $failures -ne 0 ]; then echo "$failures check(s) failed"; exit 1; fi
+echo "autochair-bench command-line checks passed"
