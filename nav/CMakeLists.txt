@@ -1,6 +1,8 @@
 # nav/: the navigation stack as pure functions and plain classes. No sockets, files, threads
 # or devices in here (tests/lint/layering_test.cc enforces the design's dependency table).
 add_library(nav_core STATIC
+  core/camera_model.cc
+  core/chair_model.cc
   core/clock.cc
   core/grid.cc
   core/log.cc

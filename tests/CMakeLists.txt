@@ -12,7 +12,11 @@ function(autochair_gtest name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(hw)
+
 autochair_gtest(nav_core_tests unit
+  nav/core/camera_model_test.cc
+  nav/core/chair_model_test.cc
   nav/core/clock_test.cc
   nav/core/grid_test.cc
   nav/core/log_test.cc
@@ -36,6 +40,7 @@ autochair_gtest(server_tests unit
   server/runtime/lockstep_runner_test.cc
   server/runtime/realtime_runner_test.cc
   server/runtime/runtime_test.cc
+  server/runtime/stack_test.cc
 )
 target_link_libraries(server_tests PRIVATE server_core)
 
@@ -48,6 +53,7 @@ autochair_gtest(lint_tests lint lint/layering_test.cc lint/layering.cc)
 add_library(bench_lib STATIC
   bench/bench_suite.cc
   bench/runtime_suite.cc
+  bench/sim_suite.cc
 )
 target_link_libraries(bench_lib PUBLIC server_core)
 add_executable(autochair-bench bench/bench_main.cc)

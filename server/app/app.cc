@@ -16,6 +16,7 @@
 #include "server/runtime/realtime_runner.h"
 #include "server/runtime/runtime.h"
 #include "server/runtime/stack.h"
+#include "server/runtime/stages/recorder_stage.h"
 
 namespace autochair::server {
 namespace {
@@ -38,7 +39,7 @@ int Fail(const std::string& message, int code) {
 
 // Runs the server until SIGINT or SIGTERM. Order matters: nothing touches the disk before the
 // port is bound, so a bad config or a port in use leaves the data folder as it was.
-int Serve(const Config& config) {
+int Serve(const Config& config, const std::string& record_dir) {
   nav::LogLevel level = nav::LogLevel::kInfo;
   nav::ParseLogLevel(config.log.level, &level);
   nav::SetMinLogLevel(level);
@@ -48,16 +49,24 @@ int Serve(const Config& config) {
   auto listener = HttpListener::Open(ioc, config.server.http, handler);
   if (!listener.ok()) return Fail(listener.status().message(), 1);
 
+  // The world and devices load before the data folder is touched: a bad world changes nothing.
+  nav::WallClock clock;
+  Runtime runtime(config.runtime, clock);
+  auto devices = BuildStack(config, runtime, clock.Now());
+  if (!devices.ok()) return Fail(devices.status().message(), 1);
+
+  if (!record_dir.empty()) {
+    auto recorder = RecorderStage::Create(record_dir);
+    if (!recorder.ok()) return Fail(recorder.status().message(), 1);
+    runtime.AddStage(std::move(recorder).value());
+    LOG_INFO("recorder") << "recording camera frames to " << record_dir;
+  }
   if (auto s = PrepareDataDir(config.server.data_dir); !s.ok()) return Fail(s.message(), 1);
   const std::string db_path =
       (std::filesystem::path(config.server.data_dir) / "autochair.db").string();
   auto db = maps::Database::Open(db_path, maps::BundledMigrations());
   if (!db.ok()) return Fail(db.status().message(), 1);
   LOG_INFO("storage") << "database " << db_path << " at schema version " << (*db)->schema_version();
-
-  nav::WallClock clock;
-  Runtime runtime(config.runtime, clock);
-  if (auto s = BuildStack(config, runtime); !s.ok()) return Fail(s.message(), 1);
   RealtimeRunner runner(runtime);
   runner.Start();
   LOG_INFO("runtime") << "ticking at " << config.runtime.control_hz << " Hz";
@@ -91,7 +100,9 @@ int RunAutochaird(const std::vector<std::string>& args) {
       ("port", po::value<int>(), "HTTP port (0 = any free port)")                    //
       ("data-dir", po::value<std::string>(), "data folder (database, recordings)")   //
       ("seed", po::value<int>(), "simulator random seed")                            //
-      ("print-config", "print the effective config and exit")                        //
+      ("record", po::value<std::string>(),
+       "record camera frames into a new folder (TUM layout)")  //
+      ("print-config", "print the effective config and exit")  //
       ("check-config", po::value<std::string>(), "validate a config file and exit");
 
   po::variables_map vm;
@@ -126,7 +137,7 @@ int RunAutochaird(const std::vector<std::string>& args) {
     std::cout << ConfigToJson(*config);
     return 0;
   }
-  return Serve(*config);
+  return Serve(*config, vm.count("record") ? vm["record"].as<std::string>() : "");
 }
 
 }  // namespace autochair::server

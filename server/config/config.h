@@ -3,6 +3,10 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "hw/driver/wheelchair_driver.h"
+#include "hw/serial/serial_drive.h"
+#include "hw/sim/simulator.h"
+#include "nav/core/chair_model.h"
 #include "nav/core/options.h"
 #include "nav/core/status.h"
 #include "server/http/http_server_options.h"
@@ -32,15 +36,27 @@ struct LogOptions {
   }
 };
 
-// What the simulated chair runs in (the embedded default when no real devices are configured).
-struct SimOptions {
-  std::string world = "office";  // a bundled world's name, or the path of a world JSON file
-  int seed = 1;                  // fixes every random draw of the simulator
+// Which devices the stack talks to. The embedded default is the simulated chair.
+struct DevicesOptions {
+  std::string camera = "sim";             // "sim", or "replay" (a recording folder, see hw/replay)
+  std::string drive = "sim";              // "sim", or "serial" (the joystick emulator board)
+  std::string replay_dir;                 // recording folder for camera "replay"
+  bool replay_loop = true;                // start the recording again at its end
+  hw::serial::SerialDriveOptions serial;  // for drive "serial"
 
   template <class V>
   void VisitFields(V& v) {
-    v.Field("world", world, "bundled world name or world file path");
-    v.Field("seed", seed, "random seed of the simulator", nav::Range{0, 2147483647});
+    v.OneOf("camera", camera, "camera source", {"sim", "replay"});
+    v.OneOf("drive", drive, "drive interface", {"sim", "serial"});
+    v.Field("replay_dir", replay_dir, "recording folder for camera \"replay\"");
+    v.Field("replay_loop", replay_loop, "loop the recording");
+    v.Section("serial", serial, "serial joystick emulator board");
+  }
+  nav::Status Validate() const {
+    if (camera == "replay" && replay_dir.empty()) {
+      return nav::Status::Error("invalid_config", "camera \"replay\" needs replay_dir");
+    }
+    return nav::Status::Ok();
   }
 };
 
@@ -50,14 +66,20 @@ struct Config {
   ServerOptions server;
   RuntimeOptions runtime;
   LogOptions log;
-  SimOptions sim;
+  nav::ChairModel chair;
+  DevicesOptions devices;
+  hw::sim::SimulatorOptions sim;
+  hw::DriverOptions driver;
 
   template <class V>
   void VisitFields(V& v) {
     v.Section("server", server, "the process: listener, data folder");
     v.Section("runtime", runtime, "control loop rates");
     v.Section("log", log, "logging");
+    v.Section("chair", chair, "the chair's geometry and drive limits");
+    v.Section("devices", devices, "camera and drive sources");
     v.Section("sim", sim, "the simulated chair and world");
+    v.Section("driver", driver, "velocity to joystick driver");
   }
 };
 

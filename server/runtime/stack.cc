@@ -1,11 +1,22 @@
 #include "server/runtime/stack.h"
 
+#include "server/runtime/stages/device_stages.h"
+
 namespace autochair::server {
 
-nav::Status BuildStack(const Config& /*config*/, Runtime& /*runtime*/) {
-  // The stack grows here as modules land: devices (simulated or real), perception, SLAM,
-  // costmaps, planning, the navigator and, last before the drive, the safety gate.
-  return nav::Status::Ok();
+nav::Result<std::shared_ptr<Devices>> BuildStack(const Config& config, Runtime& runtime,
+                                                 nav::Time start_time) {
+  auto devices = OpenDevices(config, start_time);
+  if (!devices.ok()) return devices.status();
+  // Tick order: the world moves, sensors are read, (navigation modules go here), the drive
+  // command goes out last.
+  if ((*devices)->simulator) runtime.AddStage(std::make_unique<SimulatorStage>(*devices));
+  auto sensors = std::make_unique<SensorStage>(*devices, config.chair);
+  const SensorStage& sensors_ref = *sensors;
+  runtime.AddStage(std::move(sensors));
+  runtime.AddStage(
+      std::make_unique<DriveStage>(*devices, sensors_ref, config.chair, config.driver));
+  return devices;
 }
 
 }  // namespace autochair::server

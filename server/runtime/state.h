@@ -1,11 +1,28 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 
+#include "hw/camera_interface.h"
+#include "hw/drive_types.h"
+#include "nav/core/odometry.h"
+#include "nav/core/pose2.h"
+#include "nav/core/rgbd_frame.h"
+#include "nav/core/stamped.h"
 #include "nav/core/time.h"
+#include "nav/core/twist.h"
 
 namespace autochair::server {
+
+// What the simulator knows and the stack must not: for tests, benchmarks and the live view.
+struct SimTruth {
+  nav::Pose2 world_T_base;
+  double speed = 0.0;  // m/s
+  int contacts = 0;
+  std::string last_contact;
+};
 
 // Everything the stack knows, owned by the tick thread. Stages read and write it in order during
 // a tick; nothing outside the tick thread touches it (others read Snapshots).
@@ -15,6 +32,19 @@ struct RuntimeState {
 
   bool estop_latched = false;
   std::string estop_reason;
+
+  // Devices.
+  std::shared_ptr<const nav::RgbdFrame> frame;  // newest camera frame (stamp inside)
+  hw::CameraStatus camera_status;
+  std::optional<nav::Stamped<nav::Odometry>> odometry;  // wheel odometry in odom
+  hw::DriveStatus drive_status;
+
+  // The velocity the navigation stack asks for (after the safety gate), and what the driver
+  // sent to the chair for it this tick.
+  std::optional<nav::Stamped<nav::Twist>> cmd_vel;
+  hw::JoystickCommand joystick;
+
+  std::optional<SimTruth> sim;
 };
 
 }  // namespace autochair::server

@@ -19,6 +19,15 @@ assert r["suite"] == "runtime"
 assert r["metrics"]["ticks_per_s"] > 0
 assert isinstance(r["cases"], list)
 PY
+"$bin" sim --seconds 3 --seed 2 --json "$work/sim.json" > /dev/null || fail "sim suite failed"
+python3 - "$work/sim.json" <<'PY' || fail "sim report lacks its metrics"
+import json, sys
+m = json.load(open(sys.argv[1]))["metrics"]
+for k in ("realtime_factor", "camera_frame_ms_median", "camera_frame_ms_p99"):
+    assert m[k] > 0, k
+assert m["frames"] >= 29, m
+PY
+"$bin" sim --world no-such-world 2>/dev/null && fail "unknown world accepted"
 "$bin" nosuch 2>/dev/null && fail "unknown suite accepted"
 "$bin" runtime --bogus 1 2>/dev/null && fail "unknown option accepted"
 "$bin" runtime --ticks abc 2>/dev/null && fail "bad number accepted"

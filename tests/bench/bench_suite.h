@@ -60,5 +60,6 @@ double Percentile(std::vector<double> samples, double p);
 
 // Suites, one per file (tests/bench/*_suite.cc).
 SuiteInfo RuntimeSuite();
+SuiteInfo SimSuite();
 
 }  // namespace autochair::bench

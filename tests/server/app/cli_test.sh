@@ -89,5 +89,30 @@ curl -fsS "http://127.0.0.1:$port/livez" >/dev/null || fail "second start did no
 kill -INT $pid; wait $pid || fail "SIGINT exit code $?"
 pid=
 
+# --record writes a TUM-layout folder that the replay camera plays back.
+port=$(free_port)
+"$bin" --port "$port" --data-dir "$work/data" --record "$work/rec" > /dev/null 2>&1 &
+pid=$!
+sleep 2
+kill -TERM $pid; wait $pid || fail "recording run exit code $?"
+pid=
+frames=$(grep -vc '^#' "$work/rec/frames.txt" 2>/dev/null || echo 0)
+[ "$frames" -ge 5 ] || fail "--record wrote $frames frames in 2 s"
+[ -f "$work/rec/camera.json" ] || fail "--record wrote no camera.json"
+first_depth=$(grep -v '^#' "$work/rec/frames.txt" | head -1 | awk '{print $3}')
+[ -f "$work/rec/$first_depth" ] || fail "--record: $first_depth missing"
+expect_error 1 "recording folder '$work/rec' exists and is not empty" --port 0 --data-dir "$work/data" --record "$work/rec"
+printf '{"devices": {"camera": "replay", "replay_dir": "%s"}}' "$work/rec" > "$work/replay.json"
+"$bin" --check-config "$work/replay.json" > /dev/null || fail "replay config rejected"
+port=$(free_port)
+"$bin" --config "$work/replay.json" --port "$port" --data-dir "$work/data" > /dev/null 2> "$work/replay.err" &
+pid=$!
+for _ in $(seq 50); do curl -fsS "http://127.0.0.1:$port/livez" >/dev/null 2>&1 && break; sleep 0.1; done
+curl -fsS "http://127.0.0.1:$port/livez" >/dev/null || fail "replay start did not come up: $(cat "$work/replay.err")"
+kill -TERM $pid; wait $pid || fail "replay run exit code $?"
+pid=
+expect_error 1 "no-such-world" --port 0 --data-dir "$work/data2" --world no-such-world
+[ ! -e "$work/data2" ] || fail "a bad world still created the data folder"
+
 if [ $failures -ne 0 ]; then echo "$failures check(s) failed"; exit 1; fi
 echo "autochaird command-line checks passed"

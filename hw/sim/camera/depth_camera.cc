@@ -1,0 +1,282 @@
+#include "hw/sim/camera/depth_camera.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "hw/sim/camera/depth_rows.h"
+#include "hw/sim/camera/frame_shader.h"
+#include "hw/sim/camera/pixel_random.h"
+#include "hw/sim/camera/sensor_model.h"
+#include "hw/sim/camera/surface_texture.h"
+#include "hw/sim/camera/view_bins.h"
+
+namespace autochair::hw::sim {
+namespace {
+
+// Glass panes a ray may see through before the rest is ignored.
+constexpr int kMaxGlassLayers = 4;
+
+// The depth pipeline looks this far beyond max_range, so that flying pixels at the range
+// limit mix with a background slightly out of range, and not with nothing.
+constexpr double kDepthBeyondRange = 1.0;  // m
+
+HitClass ClassOf(const RawHit& h) {
+  if (h.primitive != nullptr) return h.primitive->hit_class;
+  return h.part == FloorHit::Part::kHoleSide ? HitClass::kHoleSide : HitClass::kFloor;
+}
+
+Material MaterialOf(const RawHit& h, Material floor_material) {
+  return h.primitive != nullptr ? h.primitive->material : floor_material;
+}
+
+// The moving cylinders as primitives, numbered after the static ones (FrameShader keys on it).
+std::vector<Primitive> ToPrimitives(const std::vector<SolidCylinder>& cylinders, int first_index) {
+  std::vector<Primitive> out;
+  out.reserve(cylinders.size());
+  for (const SolidCylinder& c : cylinders) {
+    out.push_back(Primitive::FromCylinder(c));
+    out.back().index = first_index + static_cast<int>(out.size()) - 1;
+  }
+  return out;
+}
+
+bool InAnyHoleBounds(const std::vector<PreparedHole>& holes, double x, double y) {
+  for (const PreparedHole& h : holes) {
+    if (x >= h.min.x() && x <= h.max.x() && y >= h.min.y() && y <= h.max.y()) return true;
+  }
+  return false;
+}
+
+// One frame's ray caster: the floor analytically, the primitives from the view bins.
+class FrameCaster {
+ public:
+  FrameCaster(const ViewBins& bins, const std::vector<PreparedHole>& holes,
+              const Eigen::Vector3d& origin, double t_limit)
+      : bins_(bins), holes_(holes), o_(origin), t_limit_(t_limit) {}
+
+  // The first entering hit beyond t_min along the pixel's ray among the floor and the tile's
+  // candidates [first, last), nearest first; a candidate whose bounding box starts beyond the
+  // best hit ends the search.
+  RawHit Cast(const PixelRay& ray, double t_min, const std::uint32_t* first,
+              const std::uint32_t* last) const {
+    RawHit best;
+    best.t = t_limit_;
+    if (ray.d.z() < 0) {
+      const double tf = -o_.z() * ray.inv[2];
+      if (tf < best.t) {
+        const double x = o_.x() + tf * ray.d.x();
+        const double y = o_.y() + tf * ray.d.y();
+        if (!holes_.empty() && InAnyHoleBounds(holes_, x, y)) {
+          CastFloor(holes_, o_, ray.d, t_min, &best);
+        } else if (tf > t_min) {
+          best.SetFloor(FloorHit{tf, FloorHit::Part::kFloor, -1, -1});
+        }
+      }
+    }
+    for (const std::uint32_t* it = first; it != last; ++it) {
+      const ViewCandidate& c = bins_.candidate(*it);
+      if (c.z_near >= best.t) break;
+      double t = 0;
+      int face = 0;
+      if (IntersectCandidate(c, ray, t_min, best.t, &t, &face)) {
+        best.t = t;
+        best.primitive = c.primitive;
+        best.face = face;
+        best.valid = true;
+      }
+    }
+    return best;
+  }
+
+ private:
+  const ViewBins& bins_;
+  const std::vector<PreparedHole>& holes_;
+  Eigen::Vector3d o_;
+  double t_limit_;
+};
+
+}  // namespace
+
+nav::Status DepthCameraOptions::Validate() const {
+  if (nav::Status s = intrinsics.Validate(); !s.ok()) return s;
+  if (rgb_max_depth_m < intrinsics.max_range) {
+    return nav::Status::Error("invalid_config", "rgb_max_depth_m < intrinsics.max_range");
+  }
+  return nav::Status::Ok();
+}
+
+DepthCamera::DepthCamera(const Scene& scene, DepthCameraOptions options)
+    : options_(std::move(options)),
+      caster_(scene, options_.grid_cell_m),
+      base_T_camera_(options_.mount.base_T_camera()) {
+  const nav::CameraIntrinsics& k = options_.intrinsics;
+  ray_x_.resize(k.width);
+  ray_y_.resize(k.height);
+  for (int u = 0; u < k.width; ++u) ray_x_[u] = (u - k.cx) / k.fx;
+  for (int v = 0; v < k.height; ++v) ray_y_[v] = (v - k.cy) / k.fy;
+  const double x = std::max(std::abs(ray_x_.front()), std::abs(ray_x_.back()));
+  const double y = std::max(std::abs(ray_y_.front()), std::abs(ray_y_.back()));
+  max_ray_norm_ = std::sqrt(x * x + y * y + 1.0);
+}
+
+Eigen::Isometry3d DepthCamera::WorldTCamera(const nav::Pose2& world_T_base) const {
+  Eigen::Isometry3d world_T_base3 = Eigen::Isometry3d::Identity();
+  world_T_base3.linear() =
+      Eigen::AngleAxisd(world_T_base.yaw(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  world_T_base3.translation() = Eigen::Vector3d(world_T_base.x(), world_T_base.y(), 0.0);
+  return world_T_base3 * base_T_camera_;
+}
+
+std::optional<RayHit> DepthCamera::CastRay(const Eigen::Vector3d& origin,
+                                           const Eigen::Vector3d& dir, double max_distance,
+                                           const std::vector<SolidCylinder>& dynamic) const {
+  const double norm = dir.norm();
+  if (!(norm > 0)) return std::nullopt;
+  const Eigen::Vector3d d = dir / norm;
+  const std::vector<Primitive> moving =
+      ToPrimitives(dynamic, static_cast<int>(caster_.primitives().size()));
+  const RawHit h = caster_.Cast(origin, d, 0.0, max_distance, moving);
+  if (!h.valid) return std::nullopt;
+  const SurfacePoint s = caster_.Describe(h, origin, d);
+  return RayHit{h.t, s.point, s.normal, s.hit_class, s.material, s.surface_id};
+}
+
+SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
+                                   const std::vector<SolidCylinder>& dynamic, nav::Time stamp,
+                                   std::uint64_t seed, std::uint64_t sequence) const {
+  const nav::CameraIntrinsics& k = options_.intrinsics;
+  const int width = k.width;
+  const int height = k.height;
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  const bool rgb = options_.render_rgb;
+  const bool effects = options_.material_effects;
+
+  SimCameraFrame out;
+  out.frame.stamp = stamp;
+  out.frame.sequence = sequence;
+  out.frame.intrinsics = k;
+  out.frame.depth_mm.assign(n, 0);
+  if (rgb) out.frame.rgb.resize(3 * n);
+  out.labels.assign(n, HitClass::kNothing);
+  out.true_depth_m.assign(n, 0.0f);
+
+  // Optical depth up to which the depth pipeline and the colour image look. The depth output
+  // is the same with or without colour: only the colour looks farther.
+  const double depth_limit = k.max_range + kDepthBeyondRange;
+  const double cast_limit = rgb ? std::max(options_.rgb_max_depth_m, depth_limit) : depth_limit;
+
+  const Eigen::Isometry3d world_T_camera = WorldTCamera(world_T_base);
+  const Eigen::Vector3d o = world_T_camera.translation();
+  const Eigen::Matrix3d R = world_T_camera.linear();
+  const Eigen::Vector3d axis_x = R.col(0);
+  const std::vector<Primitive> moving =
+      ToPrimitives(dynamic, static_cast<int>(caster_.primitives().size()));
+  const ViewBins bins(caster_, moving, world_T_camera, k, cast_limit, cast_limit * max_ray_norm_);
+  const FrameCaster caster(bins, caster_.holes(), o, cast_limit);
+  const Material floor_material = caster_.floor_material();
+  const PixelRandom rng(seed, sequence);
+
+  // Pass 2 (flying pixels, noise, range, mm) runs one row behind this pass.
+  DepthRows::Model row_model;
+  row_model.width = width;
+  row_model.height = height;
+  row_model.min_range = k.min_range;
+  row_model.max_range = k.max_range;
+  row_model.noise = options_.noise;
+  row_model.flying_pixels = options_.flying_pixels;
+  row_model.flying = {options_.flying_pixel_min_jump_m, options_.flying_pixel_probability};
+  DepthRows depth_rows(row_model, rng, out.frame.depth_mm.data());
+
+  std::array<RawHit, kMaxGlassLayers> panes;  // scratch of the glass pixels
+  FrameShader shader(caster_, moving);        // the opaque surfaces
+  TextureCache textures;                      // the opaque surfaces behind glass
+  TextureCache glass_textures;                // of the panes in front of them
+  std::vector<RawHit> colour_hits(static_cast<std::size_t>(width));  // one row's opaque hits
+  for (int v = 0; v < height; ++v) {
+    const Eigen::Vector3d row = R.col(2) + ray_y_[v] * R.col(1);
+    float* s_row = depth_rows.StartSensed(v);
+    float* r_row = depth_rows.StartReturned(v);
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * width + u;
+      colour_hits[u].valid = false;
+      const PixelRay ray = MakePixelRay(row + ray_x_[u] * axis_x);
+      const std::uint32_t* first = bins.TileBegin(u, v);
+      const std::uint32_t* last = bins.TileEnd(u, v);
+
+      RawHit hit = caster.Cast(ray, 0.0, first, last);
+      if (!hit.valid) {
+        if (rgb) StoreRgb(BackgroundColor(), &out.frame.rgb[3 * i]);
+        continue;
+      }
+      if (hit.t <= k.max_range) {
+        out.labels[i] = ClassOf(hit);
+        out.true_depth_m[i] = static_cast<float>(hit.t);
+      }
+
+      // Through glass: the depth stops at the first pane that reflects (5%), the colour shows
+      // what lies behind all of them, tinted by each. Rare, so the panes live only here.
+      RawHit depth_hit = hit;
+      int n_panes = 0;
+      if (MaterialOf(hit, floor_material) == Material::kGlass) {
+        bool depth_found = false;
+        while (hit.valid && MaterialOf(hit, floor_material) == Material::kGlass &&
+               n_panes < kMaxGlassLayers) {
+          if (!depth_found) {
+            const std::uint32_t stream = static_cast<std::uint32_t>(PixelStream::kGlass) + n_panes;
+            if (!effects || !GlassPassesThrough(rng.Bits(static_cast<std::uint32_t>(i), stream))) {
+              depth_hit = hit;
+              depth_found = true;
+              if (!rgb) break;
+            }
+          }
+          panes[n_panes++] = hit;
+          hit = caster.Cast(ray, hit.t, first, last);
+        }
+        if (!depth_found) depth_hit = hit;
+      }
+
+      if (depth_hit.valid && depth_hit.t <= depth_limit) {
+        s_row[u] = static_cast<float>(depth_hit.t);
+        double z = depth_hit.t;
+        const Material m = MaterialOf(depth_hit, floor_material);
+        if (effects && (m == Material::kMetal || m == Material::kBlack)) {
+          const double norm = ray.d.norm();  // range = t |d|
+          const MaterialReturn r = MaterialEffect(
+              m, z * norm, rng.Bits(static_cast<std::uint32_t>(i), PixelStream::kMaterial));
+          z = r.returned ? z + r.extra_range_m / norm : 0.0;
+        }
+        r_row[u] = static_cast<float>(z);
+      }
+
+      if (rgb) {
+        if (n_panes == 0) {
+          colour_hits[u] = hit;  // shaded below, with the rest of the row
+        } else {
+          Color color = hit.valid ? ShadeOpaque(caster_.Describe(hit, o, ray.d), ray.d, textures)
+                                  : BackgroundColor();
+          for (int p = n_panes - 1; p >= 0; --p) {
+            color =
+                ThroughGlass(caster_.Describe(panes[p], o, ray.d), ray.d, color, glass_textures);
+          }
+          StoreRgb(color, &out.frame.rgb[3 * i]);
+        }
+      }
+    }
+    // Colour in a loop of its own: short iterations overlap better than the geometry's.
+    if (rgb) {
+      std::uint8_t* rgb_row = out.frame.rgb.data() + 3 * static_cast<std::size_t>(v) * width;
+      for (int u = 0; u < width; ++u) {
+        const RawHit& hit = colour_hits[u];
+        if (!hit.valid) continue;
+        const Eigen::Vector3d d = row + ray_x_[u] * axis_x;
+        StoreRgb(shader.Shade(hit, o, d), rgb_row + 3 * u);
+      }
+    }
+    if (v > 0) depth_rows.Finish(v - 1);
+  }
+  depth_rows.Finish(height - 1);
+  return out;
+}
+
+}  // namespace autochair::hw::sim

@@ -1,0 +1,67 @@
+#include "hw/sim/camera/frame_shader.h"
+
+namespace autochair::hw::sim {
+FrameShader::FrameShader(const RayCaster& caster, std::span<const Primitive> dynamic)
+    : caster_(caster),
+      slots_((caster.primitives().size() + dynamic.size()) * kFacesPerPrimitive + 1, kUnknown) {}
+
+FrameShader::Face FrameShader::MakeFace(const Primitive& p, int face) const {
+  Face f;
+  f.texture = MakeSurfaceTexture(p.material, p.surface_id, face);
+  f.normal = FaceNormal(p, face, Eigen::Vector3d(p.cx, p.cy, p.z0));
+  f.lit = Scaled(f.texture.base, FaceBrightness(f.normal));
+  if (p.kind == Primitive::Kind::kCylinder) {  // a cap: uv = (x - cx, y - cy)
+    f.ux = 1;
+    f.u0 = -p.cx;
+    f.vy = 1;
+    f.v0 = -p.cy;
+    return f;
+  }
+  // The box frame's coordinates, as RayCaster::Describe takes them: l.x along the box,
+  // l.y across it, z up.
+  const double c = p.cos_yaw;
+  const double s = p.sin_yaw;
+  const double lx0 = -(c * p.cx + s * p.cy);
+  const double ly0 = s * p.cx - c * p.cy;
+  if (face < 2) {  // uv = (l.y, z)
+    f.ux = -s;
+    f.uy = c;
+    f.u0 = ly0;
+    f.vz = 1;
+  } else if (face < 4) {  // uv = (l.x, z)
+    f.ux = c;
+    f.uy = s;
+    f.u0 = lx0;
+    f.vz = 1;
+  } else {  // uv = (l.x, l.y)
+    f.ux = c;
+    f.uy = s;
+    f.u0 = lx0;
+    f.vx = -s;
+    f.vy = c;
+    f.v0 = ly0;
+  }
+  return f;
+}
+
+FrameShader::Face FrameShader::MakeFloorFace() const {
+  Face f;
+  f.texture = MakeSurfaceTexture(caster_.floor_material(), kFloorSurfaceId, 0);
+  f.lit = Scaled(f.texture.base, FaceBrightness(f.normal));
+  f.ux = 1;
+  f.vy = 1;
+  return f;
+}
+
+int FrameShader::BuildFace(const RawHit& hit, int slot) {
+  faces_.push_back(hit.primitive == nullptr ? MakeFloorFace() : MakeFace(*hit.primitive, hit.face));
+  slots_[slot] = static_cast<int>(faces_.size()) - 1;
+  return slots_[slot];
+}
+
+Color FrameShader::ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o,
+                                const Eigen::Vector3d& d) {
+  return ShadeOpaque(caster_.Describe(hit, o, d), d, general_);
+}
+
+}  // namespace autochair::hw::sim

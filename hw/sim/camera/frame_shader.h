@@ -1,0 +1,76 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "hw/sim/camera/ray_caster.h"
+#include "hw/sim/camera/surface_texture.h"
+
+namespace autochair::hw::sim {
+
+// Colour for one frame. Every flat face in view gets its shading constants once (the lit base
+// colour, its texture keys, the affine map from a world point to its surface coordinates), so
+// a pixel costs one point, two dot products and its texture pattern. Curved cylinder sides and
+// the rare hole parts take the general path (RayCaster::Describe + ShadeOpaque), which gives
+// the same colours.
+class FrameShader {
+ public:
+  // `dynamic`: the frame's moving primitives, numbered (Primitive::index) after the static.
+  FrameShader(const RayCaster& caster, std::span<const Primitive> dynamic);
+
+  // The colour of an opaque hit of the ray o + t d. Inline: it runs for every pixel.
+  Color Shade(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    const int index = FaceIndex(hit);
+    if (index == kGeneral) return ShadeGeneral(hit, o, d);
+    const Face& f = faces_[index];
+    const double x = o.x() + hit.t * d.x();
+    const double y = o.y() + hit.t * d.y();
+    const double z = o.z() + hit.t * d.z();
+    Color c = Scaled(f.lit, PatternFactor(f.texture, f.ux * x + f.uy * y + f.u0,
+                                          f.vx * x + f.vy * y + f.vz * z + f.v0));
+    if (f.texture.material == Material::kMetal) {
+      const float h = MetalHighlight(f.normal, d);
+      c = {c.r + h, c.g + h, c.b + h};
+    }
+    return c;
+  }
+
+ private:
+  struct Face {
+    double ux = 0, uy = 0, u0 = 0;          // u = ux x + uy y + u0
+    double vx = 0, vy = 0, vz = 0, v0 = 0;  // v = vx x + vy y + vz z + v0
+    Color lit;                              // base colour times the face's brightness
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    SurfaceTexture texture;
+  };
+  static constexpr int kFacesPerPrimitive = 6;
+  static constexpr int kUnknown = -1;
+  static constexpr int kGeneral = -2;
+
+  // Index into faces_, or kGeneral.
+  int FaceIndex(const RawHit& hit) {
+    int slot = static_cast<int>(slots_.size()) - 1;  // the floor's
+    if (hit.primitive == nullptr) {
+      if (hit.part != FloorHit::Part::kFloor) return kGeneral;
+    } else {
+      const Primitive& p = *hit.primitive;
+      if (p.kind == Primitive::Kind::kCylinder && hit.face == kCylinderSide) return kGeneral;
+      slot = p.index * kFacesPerPrimitive + hit.face;
+      if (p.index < 0 || slot >= static_cast<int>(slots_.size()) - 1) return kGeneral;
+    }
+    const int index = slots_[slot];
+    return index != kUnknown ? index : BuildFace(hit, slot);
+  }
+  int BuildFace(const RawHit& hit, int slot);
+  Color ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
+  Face MakeFace(const Primitive& p, int face) const;
+  Face MakeFloorFace() const;
+
+  const RayCaster& caster_;
+  std::vector<int> slots_;  // per (primitive, face), then the floor: an index, or the above
+  std::vector<Face> faces_;
+  TextureCache general_;
+};
+
+}  // namespace autochair::hw::sim

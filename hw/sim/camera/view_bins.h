@@ -1,0 +1,169 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "hw/sim/camera/ray_caster.h"
+#include "hw/sim/camera/ray_geometry.h"
+#include "nav/core/camera_model.h"
+
+namespace autochair::hw::sim {
+
+// The per-frame half of the camera's index. All rays of a frame share one origin, so every
+// primitive in view is prepared once for that origin (its slab offsets, its quadratic's
+// constant) and listed in the 8 x 8 pixel screen tiles its projected bounding box covers,
+// nearest first. A pixel then tests only its tile's list and stops at the first primitive that
+// starts beyond its best hit. The static grid (PrimitiveGrid) finds the primitives near the
+// camera; this finds the ones in each pixel's way.
+
+constexpr int kViewTileShift = 3;
+constexpr int kViewTile = 1 << kViewTileShift;
+
+// A primitive prepared for the frame's ray origin o.
+struct ViewCandidate {
+  enum class Kind : std::uint8_t { kAlignedBox, kRotatedBox, kCylinder };
+  Kind kind = Kind::kAlignedBox;
+  // Per axis (x, y, z), the slab's two bounds minus the origin: [lower, upper]. Aligned boxes
+  // (yaw a multiple of 90 degrees) use world axes, so a slab's t is one multiply by the
+  // pixel's inverse direction, and face_map turns world faces (-x +x -y +y) into the box's own
+  // face numbers; rotated boxes use their own axes (cos/sin rotate the direction); cylinders
+  // use only z.
+  double slab[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+  double cos_yaw = 1, sin_yaw = 0;
+  // Cylinder: the origin relative to the axis (xy), |that|^2 - r^2, and r^2.
+  double axis_x = 0, axis_y = 0, outside = 0, r2 = 0;
+  std::uint8_t face_map[4] = {0, 1, 2, 3};
+  double z_near = 0;  // smallest optical depth of the bounding box: no hit is nearer
+  const Primitive* primitive = nullptr;
+};
+
+// One pixel's ray: d = R (x', y', 1), so t is optical depth; the inverses and the signs of the
+// direction are computed once and shared by every candidate.
+struct PixelRay {
+  Eigen::Vector3d d;
+  double inv[3];
+  int negative[3];  // 1 where the component is negative: the ray enters by the upper bound
+};
+
+namespace view_detail {
+
+// Narrows [t_near, t_far] by a slab (bounds minus origin) along a direction component with
+// inverse `inv` (negative: 1 when inv < 0); records the entered face, 2 axis + negative.
+inline void Slab(const double bounds[2], double inv, int negative, int axis, double& t_near,
+                 double& t_far, int& face) {
+  const double enter = bounds[negative] * inv;
+  const double leave = bounds[1 - negative] * inv;
+  if (enter > t_near) {
+    t_near = enter;
+    face = 2 * axis + negative;
+  }
+  t_far = leave < t_far ? leave : t_far;
+}
+
+}  // namespace view_detail
+
+// A zero component gives an infinite inverse, which the slabs handle: the ray then lies
+// between a slab's planes or misses it (only a ray exactly on a face's plane and parallel to
+// it is undecided, and either answer is right for it).
+inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
+  const double ix = 1.0 / d.x();
+  const double iy = 1.0 / d.y();
+  const double iz = 1.0 / d.z();
+  return {d, {ix, iy, iz}, {ix < 0, iy < 0, iz < 0}};
+}
+
+// Entering hit of a candidate with t in (t_min, t_max); the face is the primitive's own
+// numbering (ray_geometry.h).
+inline bool IntersectCandidate(const ViewCandidate& c, const PixelRay& ray, double t_min,
+                               double t_max, double* t, int* face) {
+  using view_detail::Slab;
+  if (c.kind == ViewCandidate::Kind::kCylinder) {
+    const double dx = ray.d.x();
+    const double dy = ray.d.y();
+    const double z_lo = c.slab[2][0];
+    const double z_hi = c.slab[2][1];
+    double best = t_max;
+    int best_face = -1;
+    const double b = c.axis_x * dx + c.axis_y * dy;
+    if (c.outside > 0 && b < 0) {  // outside the circle and moving toward the axis
+      const double a = dx * dx + dy * dy;
+      const double disc = b * b - a * c.outside;
+      if (disc >= 0) {
+        const double ts = (-b - std::sqrt(disc)) / a;
+        const double z = ts * ray.d.z();
+        if (ts > t_min && ts < best && z >= z_lo && z <= z_hi) {
+          best = ts;
+          best_face = kCylinderSide;
+        }
+      }
+    }
+    const bool from_above = z_hi < 0 && ray.d.z() < 0;
+    const bool from_below = z_lo > 0 && ray.d.z() > 0;
+    if (from_above || from_below) {
+      const double tc = (from_above ? z_hi : z_lo) * ray.inv[2];
+      if (tc > t_min && tc < best) {
+        const double x = c.axis_x + tc * dx;
+        const double y = c.axis_y + tc * dy;
+        if (x * x + y * y <= c.r2) {
+          best = tc;
+          best_face = from_above ? kCylinderTop : kCylinderBottom;
+        }
+      }
+    }
+    if (best_face < 0) return false;
+    *t = best;
+    *face = best_face;
+    return true;
+  }
+  double t_near = -1e300;
+  double t_far = t_max;
+  int f = 0;
+  if (c.kind == ViewCandidate::Kind::kAlignedBox) {
+    Slab(c.slab[0], ray.inv[0], ray.negative[0], 0, t_near, t_far, f);
+    Slab(c.slab[1], ray.inv[1], ray.negative[1], 1, t_near, t_far, f);
+  } else {
+    const double ix = 1.0 / (c.cos_yaw * ray.d.x() + c.sin_yaw * ray.d.y());
+    const double iy = 1.0 / (-c.sin_yaw * ray.d.x() + c.cos_yaw * ray.d.y());
+    Slab(c.slab[0], ix, ix < 0, 0, t_near, t_far, f);
+    Slab(c.slab[1], iy, iy < 0, 1, t_near, t_far, f);
+  }
+  Slab(c.slab[2], ray.inv[2], ray.negative[2], 2, t_near, t_far, f);
+  if (t_near > t_far || t_near <= t_min || t_near >= t_max) return false;
+  *t = t_near;
+  *face = (c.kind == ViewCandidate::Kind::kAlignedBox && f < 4) ? c.face_map[f] : f;
+  return true;
+}
+
+class ViewBins {
+ public:
+  // Candidates: the static primitives the grid finds within `reach` (m) of the camera, plus
+  // every dynamic one, that lie in view before optical depth z_limit.
+  ViewBins(const RayCaster& caster, const std::vector<Primitive>& dynamic,
+           const Eigen::Isometry3d& world_T_camera, const nav::CameraIntrinsics& intrinsics,
+           double z_limit, double reach);
+
+  // The candidates of the tile that holds pixel (u, v), nearest first.
+  const std::uint32_t* TileBegin(int u, int v) const { return items_.data() + begin_[Tile(u, v)]; }
+  const std::uint32_t* TileEnd(int u, int v) const {
+    return items_.data() + begin_[Tile(u, v) + 1];
+  }
+  const ViewCandidate& candidate(std::uint32_t index) const { return candidates_[index]; }
+  std::size_t size() const { return candidates_.size(); }
+
+ private:
+  std::size_t Tile(int u, int v) const {
+    return static_cast<std::size_t>(v >> kViewTileShift) * tiles_x_ +
+           static_cast<std::size_t>(u >> kViewTileShift);
+  }
+
+  int tiles_x_ = 0;
+  int tiles_y_ = 0;
+  std::vector<ViewCandidate> candidates_;  // sorted by z_near
+  std::vector<std::uint32_t> begin_;       // per tile, offsets into items_ (plus one)
+  std::vector<std::uint32_t> items_;       // indices into candidates_
+};
+
+}  // namespace autochair::hw::sim

@@ -1,0 +1,34 @@
+#include "server/runtime/devices.h"
+
+#include "hw/replay/replay_camera.h"
+#include "hw/serial/serial_drive.h"
+#include "hw/sim/sim_devices.h"
+
+namespace autochair::server {
+
+nav::Result<std::shared_ptr<Devices>> OpenDevices(const Config& config, nav::Time start_time) {
+  auto devices = std::make_shared<Devices>();
+  const bool needs_sim = config.devices.camera == "sim" || config.devices.drive == "sim";
+  if (needs_sim) {
+    auto sim = hw::sim::MakeSimulator(config.sim, config.chair, start_time);
+    if (!sim.ok()) return sim.status();
+    devices->simulator = std::move(sim).value();
+  }
+  if (config.devices.camera == "sim") {
+    devices->camera = std::make_unique<hw::sim::SimCamera>(*devices->simulator);
+  } else {
+    auto replay = hw::ReplayCamera::Open(config.devices.replay_dir, config.devices.replay_loop);
+    if (!replay.ok()) return replay.status();
+    devices->camera = std::move(replay).value();
+  }
+  if (config.devices.drive == "sim") {
+    devices->drive = std::make_unique<hw::sim::SimDrive>(*devices->simulator);
+  } else {
+    auto serial = hw::serial::SerialDrive::Open(config.devices.serial);
+    if (!serial.ok()) return serial.status();
+    devices->drive = std::move(serial).value();
+  }
+  return devices;
+}
+
+}  // namespace autochair::server

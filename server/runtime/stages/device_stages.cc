@@ -1,0 +1,40 @@
+#include "server/runtime/stages/device_stages.h"
+
+namespace autochair::server {
+
+void SimulatorStage::Step(const TickContext& tick, RuntimeState& state) {
+  auto& sim = *devices_->simulator;
+  sim.AdvanceTo(tick.now);
+  SimTruth truth;
+  truth.world_T_base = sim.true_pose();
+  truth.speed = sim.true_speed();
+  truth.contacts = static_cast<int>(sim.contacts().size());
+  if (!sim.contacts().empty()) truth.last_contact = sim.contacts().back().what;
+  state.sim = truth;
+}
+
+void SensorStage::Step(const TickContext& tick, RuntimeState& state) {
+  if (auto frame = devices_->camera->Poll(tick.now)) {
+    state.frame = std::make_shared<const nav::RgbdFrame>(std::move(*frame));
+  }
+  state.camera_status = devices_->camera->status();
+  if (auto ticks = devices_->drive->PollTicks(tick.now)) {
+    if (odometry_.Update(*ticks)) state.odometry = odometry_.odometry();
+  }
+  state.drive_status = devices_->drive->status(tick.now);
+}
+
+void DriveStage::Step(const TickContext& tick, RuntimeState& state) {
+  hw::JoystickCommand command;
+  if (!state.estop_latched && state.drive_status.faults.empty()) {
+    command =
+        driver_.Update(state.cmd_vel, sensors_.left_speed(), sensors_.right_speed(), tick.now);
+  } else {
+    // Clear the driver's loop memory so motion resumes from zero after the stop.
+    (void)driver_.Update(std::nullopt, 0.0, 0.0, tick.now);
+  }
+  state.joystick = command;
+  devices_->drive->Send(command, tick.now);
+}
+
+}  // namespace autochair::server
