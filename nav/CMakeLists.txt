@@ -9,3 +9,4 @@ add_library(nav_core STATIC
   core/pose2.cc
 )
 target_link_libraries(nav_core PUBLIC Eigen3::Eigen Threads::Threads)
+add_subdirectory(perception)

@@ -13,6 +13,7 @@ function(autochair_gtest name label)
 endfunction()
 
 add_subdirectory(hw)
+add_subdirectory(nav/perception)
 
 autochair_gtest(nav_core_tests unit
   nav/core/camera_model_test.cc
@@ -53,9 +54,11 @@ autochair_gtest(lint_tests lint lint/layering_test.cc lint/layering.cc)
 add_library(bench_lib STATIC
   bench/bench_suite.cc
   bench/runtime_suite.cc
+  bench/perception_suite.cc
   bench/sim_suite.cc
 )
-target_link_libraries(bench_lib PUBLIC server_core)
+target_link_libraries(bench_lib PUBLIC server_core nav_perception nav_perception_memory
+                                        nav_perception_reference perception_test_support)
 add_executable(autochair-bench bench/bench_main.cc)
 target_link_libraries(autochair-bench PRIVATE bench_lib)
 

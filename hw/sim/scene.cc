@@ -124,4 +124,22 @@ Scene BuildScene(const World& world) {
   return scene;
 }
 
+std::vector<SolidCylinder> PeopleAt(const World& world, double t) {
+  std::vector<SolidCylinder> people;
+  people.reserve(world.people.size());
+  for (const Person& p : world.people) {
+    SolidCylinder c;
+    c.center = PersonPosition(p, t);
+    c.radius = p.radius;
+    c.z_bottom = 0.0;
+    c.z_top = p.height;
+    c.material = Material::kFabric;
+    c.hit_class = HitClass::kPerson;
+    c.surface_id = 100000 + static_cast<int>(people.size());  // clear of the static surfaces
+    c.name = p.name;
+    people.push_back(std::move(c));
+  }
+  return people;
+}
+
 }  // namespace autochair::hw::sim

@@ -57,6 +57,9 @@ struct Scene {
 
 Scene BuildScene(const World& world);
 
+// The world's people at simulated time t (s) as solids (HitClass::kPerson, fabric).
+std::vector<SolidCylinder> PeopleAt(const World& world, double t);
+
 // The solids a door adds (header, jambs, leaf), named after the door.
 std::vector<SolidBox> DoorSolids(const Door& door, const WorldDefaults& defaults,
                                  int first_surface_id);

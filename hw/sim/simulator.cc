@@ -24,21 +24,7 @@ Simulator::Simulator(World world, const SimulatorOptions& options, const nav::Ch
 nav::Time Simulator::now() const { return start_time_ + nav::FromSeconds(dynamics_.time()); }
 
 std::vector<SolidCylinder> Simulator::PeopleAt(double t_s) const {
-  std::vector<SolidCylinder> people;
-  people.reserve(world_.people.size());
-  for (const Person& p : world_.people) {
-    SolidCylinder c;
-    c.center = PersonPosition(p, t_s);
-    c.radius = p.radius;
-    c.z_bottom = 0.0;
-    c.z_top = p.height;
-    c.material = Material::kFabric;
-    c.hit_class = HitClass::kPerson;
-    c.surface_id = 100000 + static_cast<int>(people.size());
-    c.name = p.name;
-    people.push_back(std::move(c));
-  }
-  return people;
+  return sim::PeopleAt(world_, t_s);
 }
 
 void Simulator::SetJoystick(const JoystickCommand& command, nav::Time now) {

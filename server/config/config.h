@@ -9,6 +9,8 @@
 #include "nav/core/chair_model.h"
 #include "nav/core/options.h"
 #include "nav/core/status.h"
+#include "nav/perception/obstacle_memory.h"
+#include "nav/perception/perception_options.h"
 #include "server/http/http_server_options.h"
 #include "server/runtime/runtime_options.h"
 
@@ -70,6 +72,8 @@ struct Config {
   DevicesOptions devices;
   hw::sim::SimulatorOptions sim;
   hw::DriverOptions driver;
+  nav::perception::PerceptionOptions perception;
+  nav::perception::ObstacleMemoryOptions obstacle_memory;
 
   template <class V>
   void VisitFields(V& v) {
@@ -80,6 +84,8 @@ struct Config {
     v.Section("devices", devices, "camera and drive sources");
     v.Section("sim", sim, "the simulated chair and world");
     v.Section("driver", driver, "velocity to joystick driver");
+    v.Section("perception", perception, "depth frames to obstacles");
+    v.Section("obstacle_memory", obstacle_memory, "3D obstacle memory (OctoMap)");
   }
 };
 

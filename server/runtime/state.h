@@ -13,6 +13,8 @@
 #include "nav/core/stamped.h"
 #include "nav/core/time.h"
 #include "nav/core/twist.h"
+#include "nav/perception/obstacle_memory.h"
+#include "nav/perception/perception_types.h"
 
 namespace autochair::server {
 
@@ -38,6 +40,14 @@ struct RuntimeState {
   hw::CameraStatus camera_status;
   std::optional<nav::Stamped<nav::Odometry>> odometry;  // wheel odometry in odom
   hw::DriveStatus drive_status;
+
+  // Perception: the newest processed frame (base frame, stamped with its capture time), why the
+  // latest camera frame was refused (ok when it was not), and the 3D memory's occupied columns
+  // (odom frame) as of memory_stamp.
+  std::shared_ptr<const nav::perception::PerceptionFrame> perception;
+  nav::Status perception_status;
+  std::shared_ptr<const nav::perception::Cells2D> memory_cells;
+  nav::Time memory_stamp{};
 
   // The velocity the navigation stack asks for (after the safety gate), and what the driver
   // sent to the chair for it this tick.

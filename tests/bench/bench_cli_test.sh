@@ -27,6 +27,17 @@ for k in ("realtime_factor", "camera_frame_ms_median", "camera_frame_ms_p99"):
     assert m[k] > 0, k
 assert m["frames"] >= 29, m
 PY
+"$bin" perception --world apartment --frames 5 --json "$work/perception.json" > /dev/null \
+  || fail "perception suite failed"
+python3 - "$work/perception.json" <<'PY' || fail "perception report lacks its metrics"
+import json, sys
+m = json.load(open(sys.argv[1]))["metrics"]
+for k in ("median_ms", "p99_ms", "reference_median_ms", "speedup_vs_reference", "fullres_median_ms",
+          "octomap_median_ms", "obstacle_recall", "obstacle_precision", "dropoff_recall",
+          "ground_false_obstacle_rate"):
+    assert k in m, k
+assert 0 < m["obstacle_recall"] <= 1 and m["failed_frames"] == 0, m
+PY
 "$bin" sim --world no-such-world 2>/dev/null && fail "unknown world accepted"
 "$bin" nosuch 2>/dev/null && fail "unknown suite accepted"
 "$bin" runtime --bogus 1 2>/dev/null && fail "unknown option accepted"

@@ -36,7 +36,7 @@ nav::Result<double> BenchContext::GetNumber(const std::string& key, double fallb
 }
 
 const std::vector<SuiteInfo>& AllSuites() {
-  static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite()};
+  static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite(), PerceptionSuite()};
   return suites;
 }
 

@@ -61,5 +61,6 @@ double Percentile(std::vector<double> samples, double p);
 // Suites, one per file (tests/bench/*_suite.cc).
 SuiteInfo RuntimeSuite();
 SuiteInfo SimSuite();
+SuiteInfo PerceptionSuite();
 
 }  // namespace autochair::bench

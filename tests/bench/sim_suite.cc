@@ -1,14 +1,15 @@
 // Suite `sim`: how fast the simulator runs the chair, its camera and its world. Drives a
-// scripted velocity pattern through the whole device path (simulator, camera, encoders,
-// odometry, driver) in the lockstep runtime, every camera frame rendered (10 Hz), one core.
+// scripted velocity pattern through the device path (simulator, camera, encoders, odometry,
+// driver) in the lockstep runtime, every camera frame rendered (10 Hz), one core.
 #include <chrono>
 #include <cmath>
 
 #include "hw/sim/bundled_worlds.h"
 #include "nav/core/clock.h"
+#include "server/runtime/devices.h"
 #include "server/runtime/lockstep_runner.h"
 #include "server/runtime/runtime.h"
-#include "server/runtime/stack.h"
+#include "server/runtime/stages/device_stages.h"
 #include "tests/bench/bench_suite.h"
 
 namespace autochair::bench {
@@ -46,9 +47,17 @@ nav::Result<BenchReport> RunSimSuite(const BenchContext& ctx) {
 
   nav::ManualClock clock;
   server::Runtime runtime(config.runtime, clock);
-  runtime.AddStage(std::make_unique<ScriptedDriveStage>());
-  auto devices = server::BuildStack(config, runtime, clock.Now());
+  // The device path only (simulator, camera, encoders, odometry, driver): this suite measures
+  // the simulator, not the navigation stack.
+  auto devices = server::OpenDevices(config, clock.Now());
   if (!devices.ok()) return devices.status();
+  runtime.AddStage(std::make_unique<server::SimulatorStage>(*devices));
+  auto sensors = std::make_unique<server::SensorStage>(*devices, config.chair);
+  const server::SensorStage& sensors_ref = *sensors;
+  runtime.AddStage(std::move(sensors));
+  runtime.AddStage(std::make_unique<ScriptedDriveStage>());
+  runtime.AddStage(
+      std::make_unique<server::DriveStage>(*devices, sensors_ref, config.chair, config.driver));
   server::LockstepRunner runner(runtime, clock);
 
   const auto start = std::chrono::steady_clock::now();

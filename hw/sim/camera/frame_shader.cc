@@ -3,7 +3,8 @@
 namespace autochair::hw::sim {
 FrameShader::FrameShader(const RayCaster& caster, std::span<const Primitive> dynamic)
     : caster_(caster),
-      slots_((caster.primitives().size() + dynamic.size()) * kFacesPerPrimitive + 1, kUnknown) {}
+      slots_((caster.primitives().size() + dynamic.size()) * kFacesPerPrimitive + 1, kUnknown),
+      sides_(caster.primitives().size() + dynamic.size(), kUnknown) {}
 
 FrameShader::Face FrameShader::MakeFace(const Primitive& p, int face) const {
   Face f;
@@ -57,6 +58,28 @@ int FrameShader::BuildFace(const RawHit& hit, int slot) {
   faces_.push_back(hit.primitive == nullptr ? MakeFloorFace() : MakeFace(*hit.primitive, hit.face));
   slots_[slot] = static_cast<int>(faces_.size()) - 1;
   return slots_[slot];
+}
+
+Color FrameShader::ShadeCylinderSide(const RawHit& hit, const Eigen::Vector3d& o,
+                                     const Eigen::Vector3d& d) {
+  const Primitive& p = *hit.primitive;
+  int& side = sides_[p.index];
+  if (side == kUnknown) {
+    side_textures_.push_back(MakeSurfaceTexture(p.material, p.surface_id, kCylinderSide));
+    side = static_cast<int>(side_textures_.size()) - 1;
+  }
+  const SurfaceTexture& t = side_textures_[side];
+  // The same arithmetic as Describe and ShadeOpaque, so the colours are the same bytes.
+  const Eigen::Vector3d point = o + hit.t * d;
+  const Eigen::Vector3d normal = FaceNormal(p, kCylinderSide, point);
+  const LocalOrigin l = ToLocal(p, point);
+  Color c = Scaled(Scaled(t.base, FaceBrightness(normal)),
+                   PatternFactor(t, PseudoAngle(l.x, l.y) * p.hx, l.z));
+  if (p.material == Material::kMetal) {
+    const float h = MetalHighlight(normal, d);
+    c = {c.r + h, c.g + h, c.b + h};
+  }
+  return c;
 }
 
 Color FrameShader::ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o,

@@ -11,9 +11,10 @@ namespace autochair::hw::sim {
 
 // Colour for one frame. Every flat face in view gets its shading constants once (the lit base
 // colour, its texture keys, the affine map from a world point to its surface coordinates), so
-// a pixel costs one point, two dot products and its texture pattern. Curved cylinder sides and
-// the rare hole parts take the general path (RayCaster::Describe + ShadeOpaque), which gives
-// the same colours.
+// a pixel costs one point, two dot products and its texture pattern. Curved cylinder sides keep
+// only their texture per frame (the normal and coordinates vary per pixel), and the rare hole
+// parts take the general path (RayCaster::Describe + ShadeOpaque); both give the same colours
+// as the general path.
 class FrameShader {
  public:
   // `dynamic`: the frame's moving primitives, numbered (Primitive::index) after the static.
@@ -23,6 +24,7 @@ class FrameShader {
   Color Shade(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
     const int index = FaceIndex(hit);
     if (index == kGeneral) return ShadeGeneral(hit, o, d);
+    if (index == kSide) return ShadeCylinderSide(hit, o, d);
     const Face& f = faces_[index];
     const double x = o.x() + hit.t * d.x();
     const double y = o.y() + hit.t * d.y();
@@ -47,29 +49,34 @@ class FrameShader {
   static constexpr int kFacesPerPrimitive = 6;
   static constexpr int kUnknown = -1;
   static constexpr int kGeneral = -2;
+  static constexpr int kSide = -3;  // a cylinder's side
 
-  // Index into faces_, or kGeneral.
+  // Index into faces_, or kGeneral, or kSide.
   int FaceIndex(const RawHit& hit) {
     int slot = static_cast<int>(slots_.size()) - 1;  // the floor's
     if (hit.primitive == nullptr) {
       if (hit.part != FloorHit::Part::kFloor) return kGeneral;
     } else {
       const Primitive& p = *hit.primitive;
-      if (p.kind == Primitive::Kind::kCylinder && hit.face == kCylinderSide) return kGeneral;
       slot = p.index * kFacesPerPrimitive + hit.face;
       if (p.index < 0 || slot >= static_cast<int>(slots_.size()) - 1) return kGeneral;
+      if (p.kind == Primitive::Kind::kCylinder && hit.face == kCylinderSide) return kSide;
     }
     const int index = slots_[slot];
     return index != kUnknown ? index : BuildFace(hit, slot);
   }
   int BuildFace(const RawHit& hit, int slot);
   Color ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
+  // RayCaster::Describe + ShadeOpaque for a cylinder side, with the texture kept per frame.
+  Color ShadeCylinderSide(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
   Face MakeFace(const Primitive& p, int face) const;
   Face MakeFloorFace() const;
 
   const RayCaster& caster_;
   std::vector<int> slots_;  // per (primitive, face), then the floor: an index, or the above
   std::vector<Face> faces_;
+  std::vector<int> sides_;  // per primitive: index into side_textures_, or kUnknown
+  std::vector<SurfaceTexture> side_textures_;
   TextureCache general_;
 };
 

@@ -3,24 +3,6 @@
 #include <cmath>
 
 namespace autochair::hw::sim {
-namespace {
-
-// An angle-like coordinate around a circle for textures: within 0.004 rad of atan2(y, x),
-// continuous, several times cheaper (cylinder pixels are many: legs, chairs, people).
-double PseudoAngle(double x, double y) {
-  const double ax = std::abs(x);
-  const double ay = std::abs(y);
-  if (ax == 0 && ay == 0) return 0;
-  // atan on [0, 1] as r (pi/4 + 0.273 (1 - r)), then unfolded to the octant.
-  const bool steep = ay > ax;
-  const double r = steep ? ax / ay : ay / ax;
-  double a = r * (0.7853981633974483 + 0.273 * (1 - r));
-  if (steep) a = 1.5707963267948966 - a;
-  if (x < 0) a = 3.141592653589793 - a;
-  return y < 0 ? -a : a;
-}
-
-}  // namespace
 
 RayCaster::RayCaster(const Scene& scene, double cell_size)
     : holes_(PrepareHoles(scene.holes)), floor_material_(scene.floor_material) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -48,6 +49,21 @@ struct SurfacePoint {
 constexpr int kFloorSurfaceId = -1;
 inline int LowerFloorSurfaceId(int hole) { return -2 - 2 * hole; }
 inline int HoleSideSurfaceId(int hole) { return -3 - 2 * hole; }
+
+// An angle-like coordinate around a circle for textures: within 0.004 rad of atan2(y, x),
+// continuous, several times cheaper (cylinder pixels are many: legs, chairs, people).
+inline double PseudoAngle(double x, double y) {
+  const double ax = std::abs(x);
+  const double ay = std::abs(y);
+  if (ax == 0 && ay == 0) return 0;
+  // atan on [0, 1] as r (pi/4 + 0.273 (1 - r)), then unfolded to the octant.
+  const bool steep = ay > ax;
+  const double r = steep ? ax / ay : ay / ax;
+  double a = r * (0.7853981633974483 + 0.273 * (1 - r));
+  if (steep) a = 1.5707963267948966 - a;
+  if (x < 0) a = 3.141592653589793 - a;
+  return y < 0 ? -a : a;
+}
 
 // The static geometry of a Scene with its spatial index, built once; casts world rays.
 class RayCaster {

@@ -63,6 +63,13 @@ TEST(StackTest, TheDefaultStackDrivesTheSimulatedChair) {
   ASSERT_TRUE(s.sim.has_value());
   EXPECT_EQ(s.sim->contacts, 0) << s.sim->last_contact;
   EXPECT_LT(s.now - s.frame->stamp, std::chrono::milliseconds(150));
+  // Perception ran on the newest frame and the 3D memory holds the walls it saw.
+  ASSERT_TRUE(s.perception);
+  EXPECT_TRUE(s.perception_status.ok()) << s.perception_status.ToString();
+  EXPECT_EQ(s.perception->stamp, s.frame->stamp);
+  EXPECT_FALSE(s.perception->obstacle_cells.empty());
+  ASSERT_TRUE(s.memory_cells);
+  EXPECT_FALSE(s.memory_cells->centres.empty());
 }
 
 TEST(StackTest, LockstepRunsAreRepeatable) {

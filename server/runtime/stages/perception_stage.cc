@@ -1,0 +1,37 @@
+#include "server/runtime/stages/perception_stage.h"
+
+#include <Eigen/Geometry>
+
+namespace autochair::server {
+
+PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& options,
+                                 const nav::perception::ObstacleMemoryOptions& memory,
+                                 const nav::CameraIntrinsics& intrinsics,
+                                 const nav::CameraMount& mount)
+    : pipeline_(options, intrinsics, mount),
+      memory_(memory),
+      sensor_origin_base_(mount.base_T_camera().translation().cast<float>()) {}
+
+void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
+  if (!state.frame || state.frame == last_frame_) return;
+  last_frame_ = state.frame;
+  auto result = pipeline_.Process(*state.frame, tick.now);
+  state.perception_status = result.status();
+  if (!result.ok()) return;
+  auto frame = std::make_shared<const nav::perception::PerceptionFrame>(std::move(result).value());
+  state.perception = frame;
+  if (!state.odometry) return;
+  const nav::Pose2& p = state.odometry->value.odom_T_base;
+  Eigen::Isometry3f odom_T_base = Eigen::Isometry3f::Identity();
+  odom_T_base.linear() =
+      Eigen::AngleAxisf(static_cast<float>(p.yaw()), Eigen::Vector3f::UnitZ()).matrix();
+  odom_T_base.translation() =
+      Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()), 0);
+  memory_.Insert(frame->cloud, odom_T_base, sensor_origin_base_);
+  const auto& o = memory_.options();
+  state.memory_cells = std::make_shared<const nav::perception::Cells2D>(
+      memory_.OccupiedCells2D(static_cast<float>(o.z_min), static_cast<float>(o.z_max)));
+  state.memory_stamp = frame->stamp;
+}
+
+}  // namespace autochair::server

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <memory>
+
+#include "nav/perception/obstacle_memory.h"
+#include "nav/perception/perception_pipeline.h"
+#include "server/runtime/stage.h"
+
+namespace autochair::server {
+
+// Runs the low-level pipeline on every new camera frame and inserts the result into the 3D
+// obstacle memory (odom frame, at the odometry pose of the tick). A frame the pipeline refuses
+// leaves the last result in place to age: consumers check its stamp, so missing data reads as
+// stale, never as "no obstacles"; the refusal's reason is kept in the state.
+class PerceptionStage final : public Stage {
+ public:
+  PerceptionStage(const nav::perception::PerceptionOptions& options,
+                  const nav::perception::ObstacleMemoryOptions& memory,
+                  const nav::CameraIntrinsics& intrinsics, const nav::CameraMount& mount);
+  std::string_view name() const override { return "perception"; }
+  void Step(const TickContext& tick, RuntimeState& state) override;
+
+ private:
+  nav::perception::PerceptionPipeline pipeline_;
+  nav::perception::ObstacleMemory memory_;
+  Eigen::Vector3f sensor_origin_base_;
+  std::shared_ptr<const nav::RgbdFrame> last_frame_;
+};
+
+}  // namespace autochair::server
