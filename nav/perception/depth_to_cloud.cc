@@ -25,9 +25,10 @@ bool IsFlyingPixel(const std::uint16_t* depth_mm, int width, int height, int x, 
     const int size = step == 1 ? width : height;
     if (pos < 1 || pos + 1 >= size) continue;
     const int before = depth_mm[i - step], after = depth_mm[i + step];
+    // Both tests need the pixel apart from both neighbours: the usual smooth surface stops here.
+    if (!apart(before) || !apart(after)) continue;
     if (between(before, after)) return true;
-    if (pos >= 2 && pos + 2 < size && apart(before) && apart(after) &&
-        between(depth_mm[i - 2 * step], depth_mm[i + 2 * step])) {
+    if (pos >= 2 && pos + 2 < size && between(depth_mm[i - 2 * step], depth_mm[i + 2 * step])) {
       return true;
     }
   }

@@ -19,6 +19,7 @@ struct PerceptionOptions {
   double scan_angle_increment_deg = 0.5;  // laser scan bin width, degrees
   double scan_range_max = 4.5;            // farthest scan range reported, m
   double max_frame_age_s = 0.3;           // an older frame is stale and refused, s
+  int min_obstacle_support = 3;           // obstacle pixels a 2D cell needs to count (speckles)
 
   template <class V>
   void VisitFields(V& v) {
@@ -42,6 +43,8 @@ struct PerceptionOptions {
             Range{0.05, 10});
     v.Field("scan_range_max", scan_range_max, "farthest scan range, m", Range{0.5, 20});
     v.Field("max_frame_age_s", max_frame_age_s, "older frames are stale, s", Range{0.01, 5});
+    v.Field("min_obstacle_support", min_obstacle_support,
+            "obstacle pixels a 2D cell needs to count (1 = no speckle filter)", Range{1, 50});
   }
   Status Validate() const {
     if (min_range >= max_range) return Status::Error("invalid_config", "min_range >= max_range");

@@ -9,6 +9,7 @@
 #include "nav/perception/normals.h"
 #include "nav/perception/projection.h"
 #include "nav/perception/segmentation.h"
+#include "nav/perception/speckle_filter.h"
 #include "nav/perception/voxel_filter.h"
 
 namespace autochair::nav::perception {
@@ -109,7 +110,9 @@ Result<PerceptionFrame> PerceptionPipeline::Process(const RgbdFrame& frame, Time
   const Segmentation segmentation = Segment(*cloud, surfaces.normals, rays_, options_);
   PerceptionFrame out;
   out.stamp = frame.stamp;
-  out.cloud = VoxelFilter(ToLabeledCloud(*cloud, segmentation), options_.voxel_size);
+  LabeledCloud labelled = ToLabeledCloud(*cloud, segmentation);
+  RemoveObstacleSpeckles(labelled, options_.cell_size, options_.min_obstacle_support);
+  out.cloud = VoxelFilter(labelled, options_.voxel_size);
   ProjectedCells cells = ProjectToCells(out.cloud, options_.cell_size);
   out.obstacle_cells = std::move(cells.obstacle);
   out.dropoff_cells = std::move(cells.dropoff);

@@ -7,6 +7,7 @@ add_library(nav_perception STATIC
   ${CMAKE_CURRENT_LIST_DIR}/perception_pipeline.cc
   ${CMAKE_CURRENT_LIST_DIR}/projection.cc
   ${CMAKE_CURRENT_LIST_DIR}/segmentation.cc
+  ${CMAKE_CURRENT_LIST_DIR}/speckle_filter.cc
   ${CMAKE_CURRENT_LIST_DIR}/voxel_filter.cc
 )
 target_link_libraries(nav_perception PUBLIC nav_core)

@@ -12,6 +12,7 @@ autochair_gtest(nav_perception_tests unit
   ${CMAKE_CURRENT_LIST_DIR}/laser_scan_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/pipeline_timing_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/scene_labelling_test.cc
+  ${CMAKE_CURRENT_LIST_DIR}/speckle_filter_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/synthetic_frames_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/voxel_filter_test.cc
 )
