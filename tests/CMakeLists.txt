@@ -58,7 +58,7 @@ add_library(bench_lib STATIC
   bench/sim_suite.cc
 )
 target_link_libraries(bench_lib PUBLIC server_core nav_perception nav_perception_memory
-                                        nav_perception_reference perception_test_support)
+                                        nav_perception_reference perception_sim_support)
 add_executable(autochair-bench bench/bench_main.cc)
 target_link_libraries(autochair-bench PRIVATE bench_lib)
 

@@ -17,3 +17,10 @@ autochair_gtest(nav_perception_tests unit
   ${CMAKE_CURRENT_LIST_DIR}/voxel_filter_test.cc
 )
 target_link_libraries(nav_perception_tests PRIVATE nav_perception perception_test_support)
+
+# Scoring against the simulated camera's ground truth (the benchmark and the world tests).
+add_library(perception_sim_support STATIC ${CMAKE_CURRENT_LIST_DIR}/sim_truth.cc)
+target_link_libraries(perception_sim_support PUBLIC perception_test_support hw_sim_camera)
+
+autochair_gtest(nav_perception_sim_tests unit ${CMAKE_CURRENT_LIST_DIR}/sim_frames_test.cc)
+target_link_libraries(nav_perception_sim_tests PRIVATE nav_perception perception_sim_support)
