@@ -55,11 +55,9 @@ class FrameCaster {
               const Eigen::Vector3d& origin, double t_limit)
       : bins_(bins), holes_(holes), o_(origin), t_limit_(t_limit) {}
 
-  // The first entering hit beyond t_min along the pixel's ray among the floor and the tile's
-  // candidates [first, last), nearest first; a candidate whose bounding box starts beyond the
-  // best hit ends the search.
-  RawHit Cast(const PixelRay& ray, double t_min, const std::uint32_t* first,
-              const std::uint32_t* last) const {
+  // The floor's hit beyond t_min along the pixel's ray, if nearer than the cast limit; the
+  // start of every first-hit search.
+  RawHit Floor(const PixelRay& ray, double t_min) const {
     RawHit best;
     best.t = t_limit_;
     if (ray.d.z() < 0) {
@@ -74,6 +72,29 @@ class FrameCaster {
         }
       }
     }
+    return best;
+  }
+
+  // Narrows *best by candidate `index` (which must come after every candidate already tested
+  // on this ray, in the bins' nearest-first order).
+  void Test(std::uint32_t index, const PixelRay& ray, double t_min, RawHit* best) const {
+    const ViewCandidate& c = bins_.candidate(index);
+    double t = 0;
+    int face = 0;
+    if (c.z_near < best->t && IntersectCandidate(c, ray, t_min, best->t, &t, &face)) {
+      best->t = t;
+      best->primitive = c.primitive;
+      best->face = face;
+      best->valid = true;
+    }
+  }
+
+  // The first entering hit beyond t_min along the pixel's ray among the floor and the tile's
+  // candidates [first, last), nearest first; a candidate whose bounding box starts beyond the
+  // best hit ends the search.
+  RawHit Cast(const PixelRay& ray, double t_min, const std::uint32_t* first,
+              const std::uint32_t* last) const {
+    RawHit best = Floor(ray, t_min);
     for (const std::uint32_t* it = first; it != last; ++it) {
       const ViewCandidate& c = bins_.candidate(*it);
       if (c.z_near >= best.t) break;
@@ -89,6 +110,82 @@ class FrameCaster {
     return best;
   }
 
+  // Row v's first hits (t_min = 0) in scanline order: the floor for every pixel, then each
+  // candidate over its projected span of the row, nearest first, with the same exact test and
+  // strict "nearer than" as Cast. A candidate outside its span cannot be hit, and skipping one
+  // that starts beyond a pixel's best hit is what Cast's early exit does, so every pixel gets
+  // the bytes Cast would give it. `active` lists the candidates that may cover row v, in
+  // order.
+  void CastRow(int v, const std::vector<std::uint32_t>& active, const PixelRay* rays, RawHit* hits,
+               int width) const {
+    // Floor(ray, 0) for the row, with the two common outcomes copied whole rather than built
+    // field by field per pixel.
+    RawHit miss;
+    miss.t = t_limit_;
+    RawHit floor;
+    floor.SetFloor(FloorHit{0.0, FloorHit::Part::kFloor, -1, -1});
+    for (int u = 0; u < width; ++u) {
+      const PixelRay& ray = rays[u];
+      RawHit& hit = hits[u];
+      hit = miss;
+      if (!(ray.d.z() < 0)) continue;
+      const double tf = -o_.z() * ray.inv[2];
+      if (!(tf < t_limit_)) continue;
+      const double x = o_.x() + tf * ray.d.x();
+      const double y = o_.y() + tf * ray.d.y();
+      if (!holes_.empty() && InAnyHoleBounds(holes_, x, y)) {
+        CastFloor(holes_, o_, ray.d, 0.0, &hit);
+      } else if (tf > 0.0) {
+        hit = floor;
+        hit.t = tf;
+      }
+    }
+    for (const std::uint32_t index : active) {
+      int u0 = 0;
+      int u1 = -1;
+      if (!bins_.RowSpan(index, v, &u0, &u1)) continue;
+      // Inside a face's run the slab test's answer is known, so only its depth is computed;
+      // the pixels around the runs (the box's edges) take the full test.
+      ViewBins::FaceRun runs[3];
+      const int n_runs = bins_.RowFaceRuns(index, v, runs);
+      int u = u0;
+      for (int r = 0; r < n_runs; ++r) {
+        const int run_end = std::min(runs[r].u1, u1);
+        for (const int run_start = std::max(runs[r].u0, u); u < run_start; ++u) {
+          Test(index, rays[u], 0.0, &hits[u]);
+        }
+        TestFace(index, runs[r], rays, hits, u, run_end);
+        u = std::max(u, run_end + 1);
+      }
+      for (; u <= u1; ++u) Test(index, rays[u], 0.0, &hits[u]);
+    }
+  }
+
+  // Test() for the pixels [u0, u1] of a face run: the entering depth is the face's bound times
+  // the ray's inverse component, computed as IntersectCandidate computes it, so the bytes are
+  // the same; the depth test (after the candidate's z_near, as in Test) is all that is left.
+  void TestFace(std::uint32_t index, const ViewBins::FaceRun& run, const PixelRay* rays,
+                RawHit* hits, int u0, int u1) const {
+    const ViewCandidate& c = bins_.candidate(index);
+    const bool rotated = c.kind == ViewCandidate::Kind::kRotatedBox && run.axis < 2;
+    for (int u = u0; u <= u1; ++u) {
+      const PixelRay& ray = rays[u];
+      double inv = ray.inv[run.axis];
+      if (rotated) {
+        inv = run.axis == 0 ? 1.0 / (c.cos_yaw * ray.d.x() + c.sin_yaw * ray.d.y())
+                            : 1.0 / (-c.sin_yaw * ray.d.x() + c.cos_yaw * ray.d.y());
+      }
+      const double t = run.bound * inv;
+      RawHit& best = hits[u];
+      if (c.z_near < best.t && t < best.t) {
+        best.t = t;
+        best.primitive = c.primitive;
+        best.face = run.face;
+        best.valid = true;
+      }
+    }
+  }
+
  private:
   const ViewBins& bins_;
   const std::vector<PreparedHole>& holes_;
@@ -100,6 +197,9 @@ class FrameCaster {
 
 nav::Status DepthCameraOptions::Validate() const {
   if (nav::Status s = intrinsics.Validate(); !s.ok()) return s;
+  if (renderer != "raster" && renderer != "raycast") {
+    return nav::Status::Error("invalid_config", "renderer is neither raster nor raycast");
+  }
   if (rgb_max_depth_m < intrinsics.max_range) {
     return nav::Status::Error("invalid_config", "rgb_max_depth_m < intrinsics.max_range");
   }
@@ -172,7 +272,9 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
   const Eigen::Vector3d axis_x = R.col(0);
   const std::vector<Primitive> moving =
       ToPrimitives(dynamic, static_cast<int>(caster_.primitives().size()));
-  const ViewBins bins(caster_, moving, world_T_camera, k, cast_limit, cast_limit * max_ray_norm_);
+  const bool raster = options_.renderer == "raster";
+  const ViewBins bins(caster_, moving, world_T_camera, k, cast_limit, cast_limit * max_ray_norm_,
+                      raster);
   const FrameCaster caster(bins, caster_.holes(), o, cast_limit);
   const Material floor_material = caster_.floor_material();
   const PixelRandom rng(seed, sequence);
@@ -192,19 +294,36 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
   FrameShader shader(caster_, moving);        // the opaque surfaces
   TextureCache textures;                      // the opaque surfaces behind glass
   TextureCache glass_textures;                // of the panes in front of them
-  std::vector<RawHit> colour_hits(static_cast<std::size_t>(width));  // one row's opaque hits
+  // One row's opaque hits to shade (the scanline path shades from its row_hits).
+  std::vector<RawHit> colour_hits(raster ? 0 : static_cast<std::size_t>(width));
+  // The scanline path: one row's rays and first hits, and the candidates that may cover it.
+  std::vector<PixelRay> row_rays(raster ? static_cast<std::size_t>(width) : 0);
+  std::vector<RawHit> row_hits(raster ? static_cast<std::size_t>(width) : 0);
+  std::vector<std::uint32_t> active;
   for (int v = 0; v < height; ++v) {
     const Eigen::Vector3d row = R.col(2) + ray_y_[v] * R.col(1);
     float* s_row = depth_rows.StartSensed(v);
     float* r_row = depth_rows.StartReturned(v);
+    if (raster) {
+      for (int u = 0; u < width; ++u) row_rays[u] = MakePixelRay(row + ray_x_[u] * axis_x);
+      active.clear();
+      for (std::uint32_t c = 0; c < bins.size(); ++c) {
+        if (bins.RowFirst(c) <= v && v <= bins.RowLast(c)) active.push_back(c);
+      }
+      caster.CastRow(v, active, row_rays.data(), row_hits.data(), width);
+    }
     for (int u = 0; u < width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * width + u;
-      colour_hits[u].valid = false;
-      const PixelRay ray = MakePixelRay(row + ray_x_[u] * axis_x);
-      const std::uint32_t* first = bins.TileBegin(u, v);
-      const std::uint32_t* last = bins.TileEnd(u, v);
-
-      RawHit hit = caster.Cast(ray, 0.0, first, last);
+      PixelRay cast_ray;
+      RawHit hit;
+      if (raster) {
+        hit = row_hits[u];  // which also serves as the row's colour input
+      } else {
+        cast_ray = MakePixelRay(row + ray_x_[u] * axis_x);
+        hit = caster.Cast(cast_ray, 0.0, bins.TileBegin(u, v), bins.TileEnd(u, v));
+        colour_hits[u].valid = false;
+      }
+      const PixelRay& ray = raster ? row_rays[u] : cast_ray;
       if (!hit.valid) {
         if (rgb) StoreRgb(BackgroundColor(), &out.frame.rgb[3 * i]);
         continue;
@@ -231,7 +350,7 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
             }
           }
           panes[n_panes++] = hit;
-          hit = caster.Cast(ray, hit.t, first, last);
+          hit = caster.Cast(ray, hit.t, bins.TileBegin(u, v), bins.TileEnd(u, v));
         }
         if (!depth_found) depth_hit = hit;
       }
@@ -251,8 +370,9 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
 
       if (rgb) {
         if (n_panes == 0) {
-          colour_hits[u] = hit;  // shaded below, with the rest of the row
+          if (!raster) colour_hits[u] = hit;  // shaded below, with the rest of the row
         } else {
+          if (raster) row_hits[u].valid = false;  // shaded here
           Color color = hit.valid ? ShadeOpaque(caster_.Describe(hit, o, ray.d), ray.d, textures)
                                   : BackgroundColor();
           for (int p = n_panes - 1; p >= 0; --p) {
@@ -266,8 +386,9 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
     // Colour in a loop of its own: short iterations overlap better than the geometry's.
     if (rgb) {
       std::uint8_t* rgb_row = out.frame.rgb.data() + 3 * static_cast<std::size_t>(v) * width;
+      const RawHit* hits = raster ? row_hits.data() : colour_hits.data();
       for (int u = 0; u < width; ++u) {
-        const RawHit& hit = colour_hits[u];
+        const RawHit& hit = hits[u];
         if (!hit.valid) continue;
         const Eigen::Vector3d d = row + ray_x_[u] * axis_x;
         StoreRgb(shader.Shade(hit, o, d), rgb_row + 3 * u);

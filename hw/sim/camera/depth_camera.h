@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "hw/sim/camera/ray_caster.h"
@@ -32,6 +33,10 @@ struct DepthCameraOptions {
   double flying_pixel_probability = 0.5;  // chance that an edge pixel returns a mixed depth
   double rgb_max_depth_m = 12.0;  // the colour image shows surfaces up to this optical depth, m
   double grid_cell_m = 0.5;       // cell side of the spatial index, m
+  // How Render finds each pixel's first hit: "raster" walks each candidate's projected row
+  // spans (scanline order), "raycast" tests each pixel against its screen tile's list. Both run
+  // the same exact ray-primitive test in the same order, so they give the same bytes.
+  std::string renderer = "raster";
 
   template <class V>
   void VisitFields(V& v) {
@@ -49,6 +54,8 @@ struct DepthCameraOptions {
             "the colour image shows surfaces up to this optical depth, m", nav::Range{0.5, 200});
     v.Field("grid_cell_m", grid_cell_m, "cell side of the ray caster's spatial index, m",
             nav::Range{0.05, 20});
+    v.OneOf("renderer", renderer, "first-hit search: scanline spans or per-tile ray casting",
+            {"raster", "raycast"});
   }
   nav::Status Validate() const;
 };

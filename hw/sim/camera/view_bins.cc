@@ -10,10 +10,12 @@ namespace {
 constexpr double kNearClip = 1e-4;
 
 // The pixel rectangle [u0, u1] x [v0, v1] that the primitive's bounding box can cover, and
-// its smallest optical depth; false when it is out of view or starts beyond z_limit.
+// its smallest optical depth; false when it is out of view or starts beyond z_limit. With
+// `points`, appends the projected points whose convex hull is the clipped box's projection.
 bool ProjectBounds(const Primitive& p, const Eigen::Matrix3d& camera_R_world,
                    const Eigen::Vector3d& camera_in_world, const nav::CameraIntrinsics& k,
-                   double z_limit, double* z_near, int rect[4]) {
+                   double z_limit, double* z_near, int rect[4],
+                   std::vector<Eigen::Vector2d>* points) {
   Eigen::Vector3d c[8];
   double z_min = 1e300;
   double z_max = -1e300;
@@ -32,6 +34,7 @@ bool ProjectBounds(const Primitive& p, const Eigen::Matrix3d& camera_R_world,
     u_max = std::max(u_max, u);
     v_min = std::min(v_min, v);
     v_max = std::max(v_max, v);
+    if (points != nullptr) points->emplace_back(u, v);
   };
   for (int i = 0; i < 8; ++i) {
     if (c[i].z() > kNearClip) add(c[i]);
@@ -61,6 +64,38 @@ bool ProjectBounds(const Primitive& p, const Eigen::Matrix3d& camera_R_world,
   rect[2] = static_cast<int>(std::clamp(std::floor(v_min) - 1, 0.0, h));
   rect[3] = static_cast<int>(std::clamp(std::ceil(v_max) + 1, 0.0, h));
   return true;
+}
+
+// Replaces points [first, end) by their convex hull, counter-clockwise (Andrew's monotone
+// chain); returns the hull's size. At most 20 points, so sorting them costs nothing.
+int ConvexHullInPlace(std::vector<Eigen::Vector2d>* points, std::size_t first) {
+  std::vector<Eigen::Vector2d> in(points->begin() + static_cast<std::ptrdiff_t>(first),
+                                  points->end());
+  std::sort(in.begin(), in.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  points->resize(first);
+  if (in.size() < 3) {
+    points->insert(points->end(), in.begin(), in.end());
+    return static_cast<int>(in.size());
+  }
+  std::vector<Eigen::Vector2d> h(2 * in.size());
+  std::size_t n = 0;
+  for (const Eigen::Vector2d& q : in) {  // lower chain
+    while (n >= 2 && cross(h[n - 2], h[n - 1], q) <= 0) --n;
+    h[n++] = q;
+  }
+  const std::size_t lower = n + 1;
+  for (std::size_t i = in.size() - 1; i-- > 0;) {  // upper chain
+    while (n >= lower && cross(h[n - 2], h[n - 1], in[i]) <= 0) --n;
+    h[n++] = in[i];
+  }
+  --n;  // the last point repeats the first
+  points->insert(points->end(), h.begin(), h.begin() + static_cast<std::ptrdiff_t>(n));
+  return static_cast<int>(n);
 }
 
 // The candidate form of a primitive for rays from o.
@@ -114,9 +149,10 @@ ViewCandidate Prepare(const Primitive& p, const Eigen::Vector3d& o) {
 
 ViewBins::ViewBins(const RayCaster& caster, const std::vector<Primitive>& dynamic,
                    const Eigen::Isometry3d& world_T_camera, const nav::CameraIntrinsics& k,
-                   double z_limit, double reach)
+                   double z_limit, double reach, bool hulls)
     : tiles_x_((k.width + kViewTile - 1) / kViewTile),
-      tiles_y_((k.height + kViewTile - 1) / kViewTile) {
+      tiles_y_((k.height + kViewTile - 1) / kViewTile),
+      last_column_(k.width - 1) {
   const Eigen::Vector3d o = world_T_camera.translation();
   const Eigen::Matrix3d camera_R_world = world_T_camera.linear().transpose();
   std::vector<int> ids;
@@ -130,13 +166,23 @@ ViewBins::ViewBins(const RayCaster& caster, const std::vector<Primitive>& dynami
     ViewCandidate candidate;
     int rect[4];
     int order;
+    int hull_first;
+    int hull_count;
   };
+  std::vector<Eigen::Vector2d> points;  // every candidate's hull, in in_view order
   std::vector<InView> in_view;
   in_view.reserve(ids.size() + dynamic.size());
   auto consider = [&](const Primitive& p, int order) {
     InView v;
     double z_near = 0;
-    if (!ProjectBounds(p, camera_R_world, o, k, z_limit, &z_near, v.rect)) return;
+    const std::size_t first = points.size();
+    if (!ProjectBounds(p, camera_R_world, o, k, z_limit, &z_near, v.rect,
+                       hulls ? &points : nullptr)) {
+      points.resize(first);
+      return;
+    }
+    v.hull_first = static_cast<int>(first);
+    v.hull_count = hulls ? ConvexHullInPlace(&points, first) : 0;
     v.candidate = Prepare(p, o);
     v.candidate.z_near = z_near;
     v.order = order;
@@ -167,11 +213,179 @@ ViewBins::ViewBins(const RayCaster& caster, const std::vector<Primitive>& dynami
   items_.resize(begin_[n_tiles]);
   std::vector<std::uint32_t> fill(begin_.begin(), begin_.end() - 1);
   candidates_.reserve(in_view.size());
+  if (hulls) {
+    hulls_.reserve(in_view.size());
+    hull_points_.reserve(points.size());
+  }
   for (std::size_t i = 0; i < in_view.size(); ++i) {
     candidates_.push_back(in_view[i].candidate);
+    if (hulls) {
+      const InView& v = in_view[i];
+      hulls_.push_back({static_cast<int>(hull_points_.size()), v.hull_count, v.rect[2], v.rect[3],
+                        static_cast<int>(faces_.size()), 0});
+      hull_points_.insert(hull_points_.end(), points.begin() + v.hull_first,
+                          points.begin() + v.hull_first + v.hull_count);
+      hulls_.back().edge_first = static_cast<int>(hull_edges_.size());
+      AddEdges(points.data() + v.hull_first, v.hull_count, &hull_edges_);
+      hulls_.back().edge_count = static_cast<int>(hull_edges_.size()) - hulls_.back().edge_first;
+      AddFaces(v.candidate, camera_R_world, k);
+      hulls_.back().face_count = static_cast<int>(faces_.size()) - hulls_.back().face_first;
+    }
     for_each_tile(in_view[i],
                   [&](std::size_t t) { items_[fill[t]++] = static_cast<std::uint32_t>(i); });
   }
+}
+
+bool ViewBins::RowSpan(std::uint32_t index, int v, int* u0, int* u1) const {
+  const Hull& h = hulls_[index];
+  const Eigen::Vector2d* p = hull_points_.data() + h.first;
+  // The hull's extent in x over the band of rows v +- 1, not just on the line y = v: a row
+  // that only grazes the hull within rounding still gets its pixels tested.
+  const double band[2] = {v - 1.0, v + 1.0};
+  double x_min = 1e300;
+  double x_max = -1e300;
+  for (int i = 0; i < h.count; ++i) {
+    if (p[i].y() >= band[0] && p[i].y() <= band[1]) {
+      x_min = std::min(x_min, p[i].x());
+      x_max = std::max(x_max, p[i].x());
+    }
+  }
+  const Edge* e = hull_edges_.data() + h.edge_first;
+  for (int i = 0; i < h.edge_count; ++i) {
+    for (const double y : band) {
+      if (y < e[i].y0 || y > e[i].y1) continue;
+      const double x = e[i].x0 + (y - e[i].y0) * e[i].slope;
+      x_min = std::min(x_min, x);
+      x_max = std::max(x_max, x);
+    }
+  }
+  if (x_min > x_max || x_max < -1 || x_min > last_column_ + 1) return false;
+  *u0 = static_cast<int>(std::clamp(std::floor(x_min) - 1, 0.0, last_column_));
+  *u1 = static_cast<int>(std::clamp(std::ceil(x_max) + 1, 0.0, last_column_));
+  return true;
+}
+
+void ViewBins::AddEdges(const Eigen::Vector2d* p, int n, std::vector<Edge>* out) {
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = p[i];
+    const Eigen::Vector2d& b = p[(i + 1) % n];
+    if (a.y() == b.y()) continue;
+    const Eigen::Vector2d& lo = a.y() < b.y() ? a : b;
+    const Eigen::Vector2d& hi = a.y() < b.y() ? b : a;
+    out->push_back({lo.y(), hi.y(), lo.x(), (hi.x() - lo.x()) / (hi.y() - lo.y())});
+  }
+}
+
+void ViewBins::AddFaces(const ViewCandidate& c, const Eigen::Matrix3d& camera_R_world,
+                        const nav::CameraIntrinsics& k) {
+  if (c.kind == ViewCandidate::Kind::kCylinder) return;
+  // The candidate's axes in the world: aligned boxes use world x and y, rotated ones their own.
+  const bool aligned = c.kind == ViewCandidate::Kind::kAlignedBox;
+  const Eigen::Vector3d axes[3] = {
+      aligned ? Eigen::Vector3d::UnitX() : Eigen::Vector3d(c.cos_yaw, c.sin_yaw, 0.0),
+      aligned ? Eigen::Vector3d::UnitY() : Eigen::Vector3d(-c.sin_yaw, c.cos_yaw, 0.0),
+      Eigen::Vector3d::UnitZ()};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int negative = 0; negative < 2; ++negative) {
+      // Lower bound (negative = 0): entered by rays moving up the axis, seen only from below
+      // it; the upper bound the other way round. A face whose plane holds the origin is seen
+      // edge on: no interior.
+      const double bound = c.slab[axis][negative];
+      if (negative == 0 ? !(bound > 0) : !(bound < 0)) continue;
+      const int a1 = (axis + 1) % 3;
+      const int a2 = (axis + 2) % 3;
+      const int order[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // around the rectangle
+      Eigen::Vector3d q[4];
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector3d w = bound * axes[axis] + c.slab[a1][order[i][0]] * axes[a1] +
+                                  c.slab[a2][order[i][1]] * axes[a2];
+        q[i] = camera_R_world * w;
+      }
+      // Clipped to the near plane (one convex polygon stays convex), then projected.
+      Eigen::Vector2d poly[8];
+      int n = 0;
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector3d& a = q[i];
+        const Eigen::Vector3d& b = q[(i + 1) % 4];
+        const bool a_in = a.z() > kNearClip;
+        const bool b_in = b.z() > kNearClip;
+        auto project = [&](const Eigen::Vector3d& p) {
+          poly[n++] = {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy};
+        };
+        if (a_in) project(a);
+        if (a_in != b_in) {
+          const double s = (kNearClip - a.z()) / (b.z() - a.z());
+          Eigen::Vector3d m = a + s * (b - a);
+          m.z() = kNearClip;
+          project(m);
+        }
+      }
+      if (n < 3) continue;
+      const int f = 2 * axis + negative;
+      const int face = (aligned && f < 4) ? c.face_map[f] : f;
+      Face f_new;
+      f_new.first = static_cast<int>(face_edges_.size());
+      AddEdges(poly, n, &face_edges_);
+      f_new.count = static_cast<int>(face_edges_.size()) - f_new.first;
+      f_new.y_min = 1e300;
+      f_new.y_max = -1e300;
+      for (int i = 0; i < n; ++i) {
+        f_new.y_min = std::min(f_new.y_min, poly[i].y());
+        f_new.y_max = std::max(f_new.y_max, poly[i].y());
+      }
+      f_new.axis = axis;
+      f_new.face = face;
+      f_new.bound = bound;
+      faces_.push_back(f_new);
+    }
+  }
+}
+
+namespace {
+
+// The x-interval of a convex polygon (as edges) on the line y: false when the line misses it.
+template <class Edge>
+bool PolygonInterval(const Edge* e, int n, double y, double* x0, double* x1) {
+  double lo = 1e300;
+  double hi = -1e300;
+  for (int i = 0; i < n; ++i) {
+    if (y < e[i].y0 || y > e[i].y1) continue;
+    const double x = e[i].x0 + (y - e[i].y0) * e[i].slope;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  *x0 = lo;
+  *x1 = hi;
+  return lo <= hi;
+}
+
+}  // namespace
+
+int ViewBins::RowFaceRuns(std::uint32_t index, int v, FaceRun runs[3]) const {
+  // A pixel is in a run when the square of side 2 kMargin around its image point lies inside
+  // the face's polygon: the polygon's intervals on the rows v +- kMargin, narrowed by kMargin
+  // (the polygon is convex, so the square's corners being inside suffice).
+  constexpr double kMargin = 0.01;  // px
+  const Hull& h = hulls_[index];
+  int n = 0;
+  for (int i = 0; i < h.face_count; ++i) {
+    const Face& f = faces_[h.face_first + i];
+    if (v + kMargin < f.y_min || v - kMargin > f.y_max) continue;
+    const Edge* p = face_edges_.data() + f.first;
+    double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
+    if (!PolygonInterval(p, f.count, v - kMargin, &a0, &a1)) continue;
+    if (!PolygonInterval(p, f.count, v + kMargin, &b0, &b1)) continue;
+    const double lo = std::max(a0, b0) + kMargin;
+    const double hi = std::min(a1, b1) - kMargin;
+    if (!(lo <= hi) || hi < 0 || lo > last_column_) continue;
+    const int u0 = static_cast<int>(std::ceil(std::max(lo, 0.0)));
+    const int u1 = static_cast<int>(std::floor(std::min(hi, last_column_)));
+    if (u0 > u1) continue;
+    FaceRun& r = runs[n++];
+    r = {u0, u1, f.axis, f.face, f.bound};
+    for (int j = n - 1; j > 0 && runs[j].u0 < runs[j - 1].u0; --j) std::swap(runs[j], runs[j - 1]);
+  }
+  return n;
 }
 
 }  // namespace autochair::hw::sim

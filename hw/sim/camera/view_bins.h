@@ -18,6 +18,11 @@ namespace autochair::hw::sim {
 // nearest first. A pixel then tests only its tile's list and stops at the first primitive that
 // starts beyond its best hit. The static grid (PrimitiveGrid) finds the primitives near the
 // camera; this finds the ones in each pixel's way.
+//
+// For the scanline renderer it also keeps each candidate's projected outline (the convex hull
+// of its bounding box) and, for boxes, the projection of each face that looks at the camera:
+// per row these give the pixels a candidate may cover and the runs where the entered face is
+// known, so the exact test runs only along a box's edges.
 
 constexpr int kViewTileShift = 3;
 constexpr int kViewTile = 1 << kViewTileShift;
@@ -77,8 +82,11 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
 
 // Entering hit of a candidate with t in (t_min, t_max); the face is the primitive's own
 // numbering (ray_geometry.h).
-inline bool IntersectCandidate(const ViewCandidate& c, const PixelRay& ray, double t_min,
-                               double t_max, double* t, int* face) {
+// Always inlined: it is the inner loop of both first-hit searches, and a call per test costs
+// more than the test of an aligned box.
+[[gnu::always_inline]] inline bool IntersectCandidate(const ViewCandidate& c, const PixelRay& ray,
+                                                      double t_min, double t_max, double* t,
+                                                      int* face) {
   using view_detail::Slab;
   if (c.kind == ViewCandidate::Kind::kCylinder) {
     const double dx = ray.d.x();
@@ -141,9 +149,11 @@ class ViewBins {
  public:
   // Candidates: the static primitives the grid finds within `reach` (m) of the camera, plus
   // every dynamic one, that lie in view before optical depth z_limit.
+  // With `hulls`, each candidate also keeps its projected outline and faces, for RowSpan and
+  // RowFaceRuns (the scanline renderer).
   ViewBins(const RayCaster& caster, const std::vector<Primitive>& dynamic,
            const Eigen::Isometry3d& world_T_camera, const nav::CameraIntrinsics& intrinsics,
-           double z_limit, double reach);
+           double z_limit, double reach, bool hulls = false);
 
   // The candidates of the tile that holds pixel (u, v), nearest first.
   const std::uint32_t* TileBegin(int u, int v) const { return items_.data() + begin_[Tile(u, v)]; }
@@ -153,7 +163,62 @@ class ViewBins {
   const ViewCandidate& candidate(std::uint32_t index) const { return candidates_[index]; }
   std::size_t size() const { return candidates_.size(); }
 
+  // Built with hulls: the image rows [first, last] that candidate `index` may cover.
+  int RowFirst(std::uint32_t index) const { return hulls_[index].row_first; }
+  int RowLast(std::uint32_t index) const { return hulls_[index].row_last; }
+  // Built with hulls: the pixels [*u0, *u1] of row v whose rays may meet candidate `index`,
+  // with a pixel of margin for rounding (a superset of the pixels whose ray hits it, so the
+  // exact test decides); false when none.
+  bool RowSpan(std::uint32_t index, int v, int* u0, int* u1) const;
+
+  // A run of pixels of one row whose rays all enter a box through one face, far enough (a
+  // hundredth of a pixel) from the face's projected edges that the slab test cannot pick
+  // another: there the test's result is known to be bound * (1 / the ray's component along
+  // axis) with the box's own face number, the same product the slab test computes.
+  struct FaceRun {
+    int u0 = 0, u1 = -1;
+    int axis = 0;  // 0, 1: the candidate's slab axes (rotated boxes: their own), 2: z
+    int face = 0;  // as IntersectCandidate reports it
+    double bound = 0;
+  };
+  // Built with hulls: the face runs of candidate `index` on row v, by increasing u0; returns
+  // how many (up to 3; none for cylinders).
+  int RowFaceRuns(std::uint32_t index, int v, FaceRun runs[3]) const;
+
  private:
+  // A polygon edge as the row loops want it: x(y) = x0 + (y - y0) slope for y in [y0, y1]
+  // (y0 < y1: horizontal edges are left out, their ends belong to the neighbouring edges).
+  struct Edge {
+    double y0 = 0, y1 = 0, x0 = 0, slope = 0;
+  };
+  // Appends the non-horizontal edges of the polygon p[0..n) to `out`.
+  static void AddEdges(const Eigen::Vector2d* p, int n, std::vector<Edge>* out);
+
+  // A visible face of a box candidate: its projection (a convex polygon, as edges) and what
+  // the slab test reports through it.
+  struct Face {
+    int first = 0;  // edges [first, first + count) of face_edges_
+    int count = 0;
+    double y_min = 0, y_max = 0;
+    int axis = 0;
+    int face = 0;
+    double bound = 0;
+  };
+  void AddFaces(const ViewCandidate& c, const Eigen::Matrix3d& camera_R_world,
+                const nav::CameraIntrinsics& k);
+  // The projected bounding box as a convex polygon in image coordinates (counter-clockwise),
+  // points [first, first + count) of hull_points_.
+  struct Hull {
+    int first = 0;
+    int count = 0;
+    int row_first = 0;
+    int row_last = -1;
+    int face_first = 0;  // into faces_
+    int face_count = 0;
+    int edge_first = 0;  // into hull_edges_
+    int edge_count = 0;
+  };
+
   std::size_t Tile(int u, int v) const {
     return static_cast<std::size_t>(v >> kViewTileShift) * tiles_x_ +
            static_cast<std::size_t>(u >> kViewTileShift);
@@ -164,6 +229,12 @@ class ViewBins {
   std::vector<ViewCandidate> candidates_;  // sorted by z_near
   std::vector<std::uint32_t> begin_;       // per tile, offsets into items_ (plus one)
   std::vector<std::uint32_t> items_;       // indices into candidates_
+  std::vector<Hull> hulls_;                // per candidate, when built with hulls
+  std::vector<Eigen::Vector2d> hull_points_;
+  std::vector<Face> faces_;
+  std::vector<Edge> hull_edges_;
+  std::vector<Edge> face_edges_;
+  double last_column_ = 0;  // width - 1
 };
 
 }  // namespace autochair::hw::sim

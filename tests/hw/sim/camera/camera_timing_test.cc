@@ -13,10 +13,15 @@ namespace {
 
 // Prints the full-frame render time on the office scene (512 x 424, noise, flying pixels,
 // material effects and colour). It only prints: a shared, noisy machine must not fail a test
-// on time. The budget is 10 ms median on one core in a Release build.
-TEST(CameraTimingTest, PrintsFullFrameTimeOnAnOfficeFloor) {
+// on time. The budget is 10 ms median on one core in a Release build. Timed for each
+// renderer, which give the same bytes.
+class CameraTimingTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CameraTimingTest, PrintsFullFrameTimeOnAnOfficeFloor) {
   const Scene scene = testing::OfficeScene();
-  const DepthCamera camera(scene, DepthCameraOptions{});
+  DepthCameraOptions options;
+  options.renderer = GetParam();
+  const DepthCamera camera(scene, options);
   const std::vector<SolidCylinder> people{
       testing::CylinderSolid({6.0, 7.1}, 0.25, 0, 1.75, 900, Material::kFabric, HitClass::kPerson),
       testing::CylinderSolid({12.0, 6.8}, 0.25, 0, 1.75, 901, Material::kFabric,
@@ -37,13 +42,15 @@ TEST(CameraTimingTest, PrintsFullFrameTimeOnAnOfficeFloor) {
   std::sort(ms.begin(), ms.end());
   std::printf(
       "[camera timing] office scene: %zu boxes + %zu cylinders, grid %d x %d cells of %.2f m\n"
-      "[camera timing] %d frames 512x424 full model: median %.2f ms, min %.2f ms, p90 %.2f ms; "
-      "%.0f valid depth pixels per frame\n",
+      "[camera timing] %s: %d frames 512x424 full model: median %.2f ms, min %.2f ms, "
+      "p90 %.2f ms; %.0f valid depth pixels per frame\n",
       scene.boxes.size(), scene.cylinders.size(), camera.caster().grid().cells_x(),
-      camera.caster().grid().cells_y(), camera.caster().grid().cell_size(), kFrames,
+      camera.caster().grid().cells_y(), camera.caster().grid().cell_size(), GetParam(), kFrames,
       ms[ms.size() / 2], ms.front(), ms[ms.size() * 9 / 10], static_cast<double>(valid) / kFrames);
   EXPECT_GT(valid, 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothRenderers, CameraTimingTest, ::testing::Values("raster", "raycast"));
 
 }  // namespace
 }  // namespace autochair::hw::sim

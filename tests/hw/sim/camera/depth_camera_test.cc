@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <tuple>
 
@@ -617,11 +618,20 @@ TEST(DepthCameraTest, ColourIsRegisteredWithDepth) {
   EXPECT_EQ(box_colours.count(*wall_colours.begin()), 0u);
 }
 
-TEST(DepthCameraTest, RenderAgreesWithCastRayEverywhere) {
-  // The per-frame screen binning and the grid walk of CastRay are two indexes over the same
-  // geometry: every pixel's truth must match the ray cast through it.
+// Both first-hit searches: Render must agree with CastRay whichever it uses.
+class RendererTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  DepthCameraOptions Options(DepthCameraOptions o = {}) const {
+    o.renderer = GetParam();
+    return o;
+  }
+};
+
+TEST_P(RendererTest, RenderAgreesWithCastRayEverywhere) {
+  // The per-frame screen binning (or the scanline spans) and the grid walk of CastRay are two
+  // indexes over the same geometry: every pixel's truth must match the ray cast through it.
   const Scene scene = testing::OfficeScene();
-  DepthCameraOptions options;
+  const DepthCameraOptions options = Options();
   const DepthCamera camera(scene, options);
   const std::vector<SolidCylinder> person{
       CylinderSolid({6.0, 7.1}, 0.25, 0, 1.75, 900, Material::kFabric, HitClass::kPerson)};
@@ -652,6 +662,58 @@ TEST(DepthCameraTest, RenderAgreesWithCastRayEverywhere) {
   EXPECT_GT(compared, 40000);
 }
 
+INSTANTIATE_TEST_SUITE_P(BothRenderers, RendererTest, ::testing::Values("raster", "raycast"));
+
+void ExpectSameFrame(const SimCameraFrame& a, const SimCameraFrame& b) {
+  ASSERT_EQ(a.labels.size(), b.labels.size());
+  EXPECT_TRUE(a.labels == b.labels);
+  EXPECT_TRUE(a.true_depth_m == b.true_depth_m);
+  EXPECT_TRUE(a.frame.depth_mm == b.frame.depth_mm);
+  EXPECT_TRUE(a.frame.rgb == b.frame.rgb);
+}
+
+TEST(DepthCameraTest, RasterAndRaycastRenderTheSameBytes) {
+  // The scanline path runs the ray caster's exact test in its order over a superset of the
+  // pixels each candidate can cover, so every output must be the same to the bit.
+  const Scene office = testing::OfficeScene();
+  DepthCameraOptions raster_options;
+  raster_options.renderer = "raster";
+  DepthCameraOptions raycast_options;
+  raycast_options.renderer = "raycast";
+  const std::vector<SolidCylinder> people{
+      CylinderSolid({6.0, 7.1}, 0.25, 0, 1.75, 900, Material::kFabric, HitClass::kPerson),
+      CylinderSolid({2.4, 7.0}, 0.25, 0, 1.75, 901, Material::kFabric, HitClass::kPerson)};
+  {
+    const DepthCamera raster(office, raster_options);
+    const DepthCamera raycast(office, raycast_options);
+    // Along the corridor, into rooms, through the glass divider, over the hole, and inside a
+    // person (a camera inside a solid does not see it).
+    const nav::Pose2 poses[] = {{2.0, 7.0, 0.0},  {10.0, 7.2, 3.0},  {2.0, 2.0, 0.8},
+                                {17.0, 7.0, 0.1}, {6.5, 10.0, -1.2}, {7.0, 3.0, 3.14},
+                                {16.5, 7.0, 0.0}, {2.1, 7.0, 0.3},   {0.3, 0.3, 0.785}};
+    for (std::size_t i = 0; i < std::size(poses); ++i) {
+      SCOPED_TRACE(i);
+      ExpectSameFrame(RenderAt(raster, poses[i], people, 5, i),
+                      RenderAt(raycast, poses[i], people, 5, i));
+    }
+  }
+  // A wall close enough to cross the near plane's clipping, rotated boxes, and no colour.
+  Scene near;
+  near.boxes.push_back(BoxSolid({0.2, 0.0}, {0.3, 0.3}, 0.5, 1.5, 0, Material::kWood, 0.4));
+  near.boxes.push_back(FacingWall(3.0, 1));
+  near.boxes.push_back(BoxSolid({0.3, 0.5}, {0.4, 0.2}, 0.0, 2.0, 3, Material::kBlack));
+  near.boxes.push_back(BoxSolid({1.5, 0.8}, {0.4, 0.4}, 0, 1.0, 2, Material::kMetal, 0.7));
+  near.holes.push_back({{{1.0, -0.5}, {2.0, -0.3}, {1.8, 0.5}}, 0.3});
+  for (const bool rgb : {true, false}) {
+    raster_options.render_rgb = rgb;
+    raycast_options.render_rgb = rgb;
+    for (const double yaw : {0.0, 0.3, -0.5}) {
+      ExpectSameFrame(RenderAt(DepthCamera(near, raster_options), {0.0, 0.0, yaw}, people),
+                      RenderAt(DepthCamera(near, raycast_options), {0.0, 0.0, yaw}, people));
+    }
+  }
+}
+
 TEST(DepthCameraTest, OptionsValidate) {
   DepthCameraOptions o;
   EXPECT_TRUE(o.Validate().ok());
@@ -659,6 +721,9 @@ TEST(DepthCameraTest, OptionsValidate) {
   EXPECT_FALSE(o.Validate().ok());
   o = DepthCameraOptions{};
   o.intrinsics.min_range = 5.0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = DepthCameraOptions{};
+  o.renderer = "raytrace";
   EXPECT_FALSE(o.Validate().ok());
 }
 
