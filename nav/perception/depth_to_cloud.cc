@@ -6,7 +6,11 @@
 
 namespace autochair::nav::perception {
 
-bool IsFlyingPixel(const std::uint16_t* depth_mm, int width, int height, int x, int y) {
+namespace {
+
+// IsFlyingPixel, inlined into the per-pixel loop of DepthToCloud.
+inline __attribute__((always_inline)) bool FlyingPixel(const std::uint16_t* depth_mm, int width,
+                                                       int height, int x, int y) {
   const int d = depth_mm[static_cast<std::size_t>(y) * width + x];
   // Jumps below 5 cm, or 3% of the depth, are surfaces seen at a slant (a far floor's rows),
   // not mixed pixels.
@@ -33,6 +37,12 @@ bool IsFlyingPixel(const std::uint16_t* depth_mm, int width, int height, int x, 
     }
   }
   return false;
+}
+
+}  // namespace
+
+bool IsFlyingPixel(const std::uint16_t* depth_mm, int width, int height, int x, int y) {
+  return FlyingPixel(depth_mm, width, height, x, y);
 }
 
 Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& rays, double min_range,
@@ -73,8 +83,8 @@ Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& ray
       cloud.depth[i] = depth;
       const float mm = static_cast<float>(raw);
       if (mm < min_mm || mm > max_mm) continue;
-      if (IsFlyingPixel(frame.depth_mm.data(), rays.full_width(), rays.full_height(),
-                        u * rays.stride_x(), v * rays.stride_y())) {
+      if (FlyingPixel(frame.depth_mm.data(), rays.full_width(), rays.full_height(),
+                      u * rays.stride_x(), v * rays.stride_y())) {
         continue;
       }
       cloud.points[i] = origin + depth * rays.ray(i);

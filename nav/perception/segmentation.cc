@@ -76,17 +76,19 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
   }
 
   // Region growing from the floor-level seeds over 4-neighbours.
-  const int offsets[4] = {1, -1, w, -w};
-  auto neighbour = [&](int p, int k) -> int {
+  // The 4-neighbours of p in the order right, left, below, above; -1 outside the image.
+  auto neighbours = [&](int p, int(&q)[4]) {
     const int u = p % w;
-    if ((k == 0 && u == w - 1) || (k == 1 && u == 0)) return -1;
-    const int q = p + offsets[k];
-    return (q < 0 || q >= n) ? -1 : q;
+    q[0] = u == w - 1 ? -1 : p + 1;
+    q[1] = u == 0 ? -1 : p - 1;
+    q[2] = p + w < n ? p + w : -1;
+    q[3] = p - w;  // negative on the first row
   };
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int p = queue[head];
-    for (int k = 0; k < 4; ++k) {
-      const int q = neighbour(p, k);
+    int qs[4];
+    neighbours(p, qs);
+    for (const int q : qs) {
       if (q < 0 || !candidate[q] || ground[q]) continue;
       if (!Continues(c, p, q, max_step)) continue;
       ground[q] = 1;
@@ -104,8 +106,9 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
     const int a = anchor[p];
     const Eigen::Vector3f& pa = cloud.points[a];
     const Eigen::Vector3f& na = normals[a];
-    for (int k = 0; k < 4; ++k) {
-      const int q = neighbour(p, k);
+    int qs[4];
+    neighbours(p, qs);
+    for (const int q : qs) {
       if (q < 0 || ground[q] || !cloud.valid(q)) continue;
       const Eigen::Vector3f& pq = cloud.points[q];
       if (pq.z() > max_height) continue;
@@ -162,19 +165,25 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
 
 LabeledCloud ToLabeledCloud(const OrganizedCloud& cloud, const Segmentation& segmentation) {
   LabeledCloud out;
-  const std::size_t total =
-      static_cast<std::size_t>(cloud.valid_count) + segmentation.dropoff_edges.size();
-  out.points.reserve(total);
-  out.labels.reserve(total);
+  // Sized for every pixel (Eigen leaves the points uninitialised), written in place and cut to
+  // the points kept: no per-point capacity checks.
+  const std::size_t bound = cloud.points.size() + segmentation.dropoff_edges.size();
+  out.points.resize(bound);
+  out.labels.resize(bound);
+  std::size_t k = 0;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (!cloud.valid(static_cast<int>(i))) continue;
-    out.points.push_back(cloud.points[i]);
-    out.labels.push_back(segmentation.labels[i]);
+    out.points[k] = cloud.points[i];
+    out.labels[k] = segmentation.labels[i];
+    ++k;
   }
   for (const Eigen::Vector3f& p : segmentation.dropoff_edges) {
-    out.points.push_back(p);
-    out.labels.push_back(PointLabel::kDropOff);
+    out.points[k] = p;
+    out.labels[k] = PointLabel::kDropOff;
+    ++k;
   }
+  out.points.resize(k);
+  out.labels.resize(k);
   return out;
 }
 

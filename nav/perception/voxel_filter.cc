@@ -10,6 +10,15 @@
 namespace autochair::nav::perception {
 namespace {
 
+// GridIndex without the libm floor call: truncation corrected for negative values, exact
+// wherever the float is below 2^30 in magnitude (and the same as GridIndex beyond that).
+std::int64_t FastGridIndex(float value, float inverse_size) {
+  const float x = value * inverse_size;
+  if (!(std::abs(x) < 1073741824.0f)) return GridIndex(value, inverse_size);
+  const std::int64_t t = static_cast<std::int64_t>(x);
+  return t - (static_cast<float>(t) > x ? 1 : 0);
+}
+
 constexpr std::uint64_t kEmpty = ~0ull;  // never produced by PackKey (bit 63 is unused)
 
 struct Voxel {
@@ -26,7 +35,7 @@ class VoxelTable {
   }
 
   // The voxel index of `key`, or -1 after inserting it as voxel `next`.
-  int FindOrInsert(std::uint64_t key, int next) {
+  inline __attribute__((always_inline)) int FindOrInsert(std::uint64_t key, int next) {
     if (2 * (size_ + 1) > keys_.size()) Grow();
     std::size_t h = HashKey(key, shift_);
     const std::size_t mask = keys_.size() - 1;
@@ -78,8 +87,8 @@ LabeledCloud VoxelFilter(const LabeledCloud& cloud, double voxel_size) {
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) continue;
-    const std::uint64_t key =
-        PackKey(GridIndex(p.x(), inverse), GridIndex(p.y(), inverse), GridIndex(p.z(), inverse));
+    const std::uint64_t key = PackKey(FastGridIndex(p.x(), inverse), FastGridIndex(p.y(), inverse),
+                                      FastGridIndex(p.z(), inverse));
     const PointLabel label = cloud.labels[i];
     if (key != last_key) {
       last_key = key;
