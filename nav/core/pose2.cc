@@ -35,6 +35,13 @@ bool IsNear(const Pose2& a, const Pose2& b, double tolerance_m, double tolerance
          std::abs(NormalizeAngle(a.yaw() - b.yaw())) <= tolerance_rad;
 }
 
+Eigen::Isometry3d ToIsometry3(const Pose2& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(p.yaw(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p.x(), p.y(), 0.0);
+  return t;
+}
+
 std::ostream& operator<<(std::ostream& os, const Pose2& p) {
   return os << "(" << p.x() << ", " << p.y() << ", " << p.yaw() << ")";
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <iosfwd>
 
 namespace autochair::nav {
@@ -38,5 +39,8 @@ class Pose2 {
 bool IsNear(const Pose2& a, const Pose2& b, double tolerance_m, double tolerance_rad);
 
 std::ostream& operator<<(std::ostream& os, const Pose2& p);
+
+// The planar pose as a 3D transform at floor level (z = 0, rotation about z only).
+Eigen::Isometry3d ToIsometry3(const Pose2& p);
 
 }  // namespace autochair::nav

@@ -34,17 +34,17 @@ void HttpSession::OnRead(beast::error_code ec, std::size_t) {
       ec == boost::asio::error::operation_aborted || ec == boost::asio::error::connection_reset) {
     return Close();
   }
+  // A request that failed to parse has no version or keep-alive to answer with: use HTTP/1.1
+  // and close.
+  Request stub;
+  stub.version(11);
   Response res;
   if (ec == http::error::body_limit) {
-    Request stub;
-    stub.version(11);
     res = MakeErrorResponse(
         stub, http::status::payload_too_large, "payload_too_large",
         "request body exceeds " + std::to_string(options_.body_limit_bytes) + " bytes");
     res.keep_alive(false);
   } else if (ec) {
-    Request stub;
-    stub.version(11);
     res = MakeErrorResponse(stub, http::status::bad_request, "bad_request",
                             "malformed HTTP request: " + ec.message());
     res.keep_alive(false);

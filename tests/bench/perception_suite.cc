@@ -88,10 +88,7 @@ nav::Result<BenchReport> RunPerceptionSuite(const BenchContext& ctx) {
       ++failures;
       continue;
     }
-    Eigen::Isometry3f odom_T_base = Eigen::Isometry3f::Identity();
-    odom_T_base.linear() =
-        Eigen::AngleAxisf(static_cast<float>(pose.yaw()), Eigen::Vector3f::UnitZ()).matrix();
-    odom_T_base.translation() = Eigen::Vector3f(pose.x(), pose.y(), 0.0f);
+    const Eigen::Isometry3f odom_T_base = nav::ToIsometry3(pose).cast<float>();
     start = std::chrono::steady_clock::now();
     memory.Insert(result->cloud, odom_T_base,
                   cam.mount.base_T_camera().translation().cast<float>());

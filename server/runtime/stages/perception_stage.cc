@@ -1,7 +1,5 @@
 #include "server/runtime/stages/perception_stage.h"
 
-#include <Eigen/Geometry>
-
 namespace autochair::server {
 
 PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& options,
@@ -21,12 +19,8 @@ void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
   auto frame = std::make_shared<const nav::perception::PerceptionFrame>(std::move(result).value());
   state.perception = frame;
   if (!state.odometry) return;
-  const nav::Pose2& p = state.odometry->value.odom_T_base;
-  Eigen::Isometry3f odom_T_base = Eigen::Isometry3f::Identity();
-  odom_T_base.linear() =
-      Eigen::AngleAxisf(static_cast<float>(p.yaw()), Eigen::Vector3f::UnitZ()).matrix();
-  odom_T_base.translation() =
-      Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()), 0);
+  const Eigen::Isometry3f odom_T_base =
+      nav::ToIsometry3(state.odometry->value.odom_T_base).cast<float>();
   memory_.Insert(frame->cloud, odom_T_base, sensor_origin_base_);
   const auto& o = memory_.options();
   state.memory_cells = std::make_shared<const nav::perception::Cells2D>(

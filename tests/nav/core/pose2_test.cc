@@ -54,3 +54,17 @@ TEST(Pose2Test, IsNearUsesBothTolerances) {
 
 }  // namespace
 }  // namespace autochair::nav
+
+namespace autochair::nav {
+namespace {
+
+TEST(Pose2Test, LiftsToAFloorLevelIsometry) {
+  const Pose2 p(1.0, 2.0, std::numbers::pi / 2);
+  const Eigen::Vector3d q = ToIsometry3(p) * Eigen::Vector3d(1.0, 0.0, 0.5);
+  EXPECT_NEAR(q.x(), 1.0, 1e-12);
+  EXPECT_NEAR(q.y(), 3.0, 1e-12);
+  EXPECT_NEAR(q.z(), 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace autochair::nav
