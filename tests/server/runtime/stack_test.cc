@@ -28,7 +28,10 @@ class ConstantVelocityStage final : public Stage {
 
 // A 10 m x 10 m room with the chair in the middle: room for the circles the tests drive.
 std::string RoomWorldFile() {
-  const std::string path = ::testing::TempDir() + "/stack_test_room.json";
+  // One file per test: ctest runs the tests of this file in parallel processes.
+  const std::string path = ::testing::TempDir() + "/stack_test_room_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                           ".json";
   std::ofstream(path) << R"({"format": "autochair-world/1", "name": "room",
     "walls": [{"from": [0, 0], "to": [10, 0]}, {"from": [10, 0], "to": [10, 10]},
               {"from": [10, 10], "to": [0, 10]}, {"from": [0, 10], "to": [0, 0]}],
@@ -54,6 +57,7 @@ struct SimStack {
 
 TEST(StackTest, TheDefaultStackDrivesTheSimulatedChair) {
   SimStack run;
+  ASSERT_TRUE(run.devices);
   LockstepRunner(run.runtime, run.clock).RunFor(std::chrono::seconds(5));
   const RuntimeState& s = run.runtime.state();
   ASSERT_TRUE(s.frame);
@@ -74,6 +78,7 @@ TEST(StackTest, TheDefaultStackDrivesTheSimulatedChair) {
 
 TEST(StackTest, LockstepRunsAreRepeatable) {
   SimStack a, b;
+  ASSERT_TRUE(a.devices && b.devices);
   LockstepRunner(a.runtime, a.clock).RunFor(std::chrono::seconds(4));
   LockstepRunner(b.runtime, b.clock).RunFor(std::chrono::seconds(4));
   EXPECT_EQ(a.runtime.state().sim->world_T_base, b.runtime.state().sim->world_T_base);
@@ -84,6 +89,7 @@ TEST(StackTest, LockstepRunsAreRepeatable) {
 
 TEST(StackTest, TheEstopZeroesTheDriveAndResumeReleasesIt) {
   SimStack run;
+  ASSERT_TRUE(run.devices);
   LockstepRunner runner(run.runtime, run.clock);
   runner.RunFor(std::chrono::seconds(2));
   run.runtime.Post(StopCommand{"test", "unit"});
@@ -98,6 +104,7 @@ TEST(StackTest, TheEstopZeroesTheDriveAndResumeReleasesIt) {
 
 TEST(StackTest, AStaleVelocityCommandStopsTheChair) {
   SimStack run(/*until_s=*/2.0);
+  ASSERT_TRUE(run.devices);
   LockstepRunner runner(run.runtime, run.clock);
   runner.RunFor(std::chrono::milliseconds(2300));
   EXPECT_NE(run.runtime.state().joystick, (hw::JoystickCommand{}));
