@@ -27,6 +27,11 @@ autochair_gtest(nav_core_tests unit
 )
 target_link_libraries(nav_core_tests PRIVATE nav_core)
 
+autochair_gtest(nav_costmap_tests unit
+  nav/costmap/footprint_test.cc
+)
+target_link_libraries(nav_costmap_tests PRIVATE nav_costmap)
+
 autochair_gtest(maps_tests unit
   maps/database_test.cc
   maps/migration_test.cc
