@@ -14,6 +14,9 @@ endfunction()
 
 add_subdirectory(hw)
 add_subdirectory(nav/perception)
+add_subdirectory(nav/costmap)
+add_subdirectory(nav/planning)
+add_subdirectory(nav/executive)
 
 autochair_gtest(nav_core_tests unit
   nav/core/camera_model_test.cc
@@ -26,11 +29,6 @@ autochair_gtest(nav_core_tests unit
   nav/core/status_test.cc
 )
 target_link_libraries(nav_core_tests PRIVATE nav_core)
-
-autochair_gtest(nav_costmap_tests unit
-  nav/costmap/footprint_test.cc
-)
-target_link_libraries(nav_costmap_tests PRIVATE nav_costmap)
 
 autochair_gtest(maps_tests unit
   maps/database_test.cc
