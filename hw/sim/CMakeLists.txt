@@ -18,6 +18,7 @@ add_subdirectory(camera)
 add_library(hw_sim_dynamics STATIC
   chair_dynamics.cc
   collision.cc
+  world_map.cc
 )
 target_link_libraries(hw_sim_dynamics PUBLIC hw_core hw_sim_world)
 

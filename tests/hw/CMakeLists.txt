@@ -9,6 +9,7 @@ target_link_libraries(hw_world_tests PRIVATE hw_sim_world)
 autochair_gtest(hw_dynamics_tests unit
   sim/chair_dynamics_test.cc
   sim/collision_test.cc
+  sim/world_map_test.cc
 )
 target_link_libraries(hw_dynamics_tests PRIVATE hw_sim_dynamics)
 
