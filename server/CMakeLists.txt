@@ -14,6 +14,7 @@ add_library(server_core STATIC
   runtime/devices.cc
   runtime/stack.cc
   runtime/stages/device_stages.cc
+  runtime/stages/localization_stage.cc
   runtime/stages/perception_stage.cc
   runtime/stages/recorder_stage.cc
 )

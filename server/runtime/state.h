@@ -49,6 +49,11 @@ struct RuntimeState {
   std::shared_ptr<const nav::perception::Cells2D> memory_cells;
   nav::Time memory_stamp{};
 
+  // Localization: the latest correction of the odometry into the map (stamped when it was
+  // made) and the chair's map pose (stamped with the odometry it was computed from).
+  std::optional<nav::Stamped<nav::Pose2>> map_T_odom;
+  std::optional<nav::Stamped<nav::Pose2>> map_T_base;
+
   // The velocity the navigation stack asks for (after the safety gate), and what the driver
   // sent to the chair for it this tick.
   std::optional<nav::Stamped<nav::Twist>> cmd_vel;
