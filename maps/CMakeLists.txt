@@ -5,6 +5,7 @@ autochair_embed(maps_migrations_embedded migrations ${AUTOCHAIR_MIGRATIONS})
 
 add_library(maps STATIC
   database.cc
+  map_server_io.cc
   migration.cc
 )
-target_link_libraries(maps PUBLIC nav_core SQLite::SQLite3 PRIVATE maps_migrations_embedded)
+target_link_libraries(maps PUBLIC nav_core SQLite::SQLite3 PRIVATE maps_migrations_embedded yaml-cpp)

@@ -32,6 +32,7 @@ target_link_libraries(nav_core_tests PRIVATE nav_core)
 
 autochair_gtest(maps_tests unit
   maps/database_test.cc
+  maps/map_server_io_test.cc
   maps/migration_test.cc
 )
 target_link_libraries(maps_tests PRIVATE maps SQLite::SQLite3)
@@ -48,6 +49,9 @@ autochair_gtest(server_tests unit
 )
 target_link_libraries(server_tests PRIVATE server_core)
 
+autochair_gtest(nav_scenario_tests integration server/runtime/nav_scenarios_test.cc)
+target_link_libraries(nav_scenario_tests PRIVATE server_core)
+
 autochair_gtest(bench_tests unit bench/bench_suite_test.cc)
 target_link_libraries(bench_tests PRIVATE bench_lib)
 
@@ -58,10 +62,13 @@ add_library(bench_lib STATIC
   bench/bench_suite.cc
   bench/runtime_suite.cc
   bench/perception_suite.cc
+  bench/nav_suite.cc
+  bench/plan_suite.cc
   bench/sim_suite.cc
 )
 target_link_libraries(bench_lib PUBLIC server_core nav_perception nav_perception_memory
-                                        nav_perception_reference perception_sim_support)
+                                        nav_perception_reference perception_sim_support
+                                        nav_planning maps planning_test_support)
 add_executable(autochair-bench bench/bench_main.cc)
 target_link_libraries(autochair-bench PRIVATE bench_lib)
 

@@ -4,12 +4,17 @@ namespace autochair::hw::sim {
 
 std::optional<nav::RgbdFrame> SimCamera::Poll(nav::Time /*now*/) {
   auto frame = sim_.TakeFrame();
-  if (!frame) return std::nullopt;
+  if (!frame || !status_.connected) return std::nullopt;
   ++status_.frames;
   nav::RgbdFrame out = std::move(frame->frame);
   frame->frame = nav::RgbdFrame{};
   last_truth_ = std::make_shared<const SimCameraFrame>(std::move(*frame));
   return out;
+}
+
+void SimCamera::SetUnplugged(bool unplugged) {
+  status_.connected = !unplugged;
+  status_.detail = unplugged ? "unplugged (simulated fault)" : "";
 }
 
 void SimDrive::Send(const JoystickCommand& command, nav::Time now) {

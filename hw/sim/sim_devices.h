@@ -17,6 +17,9 @@ class SimCamera final : public CameraInterface {
   std::string_view name() const override { return "sim-camera"; }
   std::optional<nav::RgbdFrame> Poll(nav::Time now) override;
   CameraStatus status() const override { return status_; }
+  // Fault injection for tests: an unplugged camera delivers nothing (frames still render and
+  // are dropped, so the world keeps its timing) and reports itself disconnected.
+  void SetUnplugged(bool unplugged);
   // Ground truth of the frame Poll returned last (empty before the first frame).
   const std::shared_ptr<const SimCameraFrame>& last_truth() const { return last_truth_; }
 

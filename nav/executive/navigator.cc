@@ -8,7 +8,7 @@ namespace {
 // Plan failures that no waiting can fix: the mission fails at once with the planner's code.
 bool IsPermanent(const PlanOutcome& outcome) {
   const std::string& code = outcome.status.code();
-  if (code == "goal_outside_map" || code == "start_outside_map") return true;
+  if (code == "goal_outside_map" || code == "start_outside_map" || code == "no_map") return true;
   // A goal in a wall of the map (not a person standing on it) never clears.
   return code == "goal_occupied" && !outcome.blocked_by_obstacles;
 }

@@ -45,12 +45,15 @@ bool IsFlyingPixel(const std::uint16_t* depth_mm, int width, int height, int x, 
   return FlyingPixel(depth_mm, width, height, x, y);
 }
 
-Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& rays, double min_range,
-                                    double max_range) {
+Status DepthToCloud(const RgbdFrame& frame, const DepthRays& rays, double min_range,
+                    double max_range, OrganizedCloud& cloud) {
   const std::size_t expected =
       static_cast<std::size_t>(rays.full_width()) * static_cast<std::size_t>(rays.full_height());
+  cloud.valid_count = 0;
   if (frame.intrinsics.width != rays.full_width() ||
       frame.intrinsics.height != rays.full_height() || frame.depth_mm.size() != expected) {
+    cloud.points.clear();
+    cloud.depth.clear();
     return Status::Error("frame_size_mismatch",
                          "depth image is " + std::to_string(frame.intrinsics.width) + "x" +
                              std::to_string(frame.intrinsics.height) + " with " +
@@ -58,15 +61,16 @@ Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& ray
                              std::to_string(rays.full_width()) + "x" +
                              std::to_string(rays.full_height()));
   }
-  OrganizedCloud cloud;
   cloud.width = rays.width();
   cloud.height = rays.height();
   cloud.min_range = static_cast<float>(min_range);
   cloud.max_range = static_cast<float>(max_range);
   const int n = rays.size();
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  cloud.points.assign(n, Eigen::Vector3f(nan, nan, nan));
-  cloud.depth.assign(n, 0.0f);
+  const Eigen::Vector3f nan3(nan, nan, nan);
+  // Every pixel is written below: no clearing pass.
+  cloud.points.resize(n);
+  cloud.depth.resize(n);
   // Compare in millimetres: the image's own unit, so the loop does no float work for rejects.
   const float min_mm = static_cast<float>(min_range * 1000.0);
   const float max_mm = static_cast<float>(max_range * 1000.0);
@@ -77,10 +81,11 @@ Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& ray
         frame.depth_mm.data() + static_cast<std::size_t>(v) * rays.stride_y() * rays.full_width();
     for (int u = 0; u < cloud.width; ++u) {
       const std::uint16_t raw = row[u * rays.stride_x()];
-      if (raw == 0) continue;
       const int i = v * cloud.width + u;
       const float depth = raw * 0.001f;
-      cloud.depth[i] = depth;
+      cloud.depth[i] = depth;  // 0 for no return
+      cloud.points[i] = nan3;
+      if (raw == 0) continue;
       const float mm = static_cast<float>(raw);
       if (mm < min_mm || mm > max_mm) continue;
       if (FlyingPixel(frame.depth_mm.data(), rays.full_width(), rays.full_height(),
@@ -97,6 +102,13 @@ Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& ray
                                                std::to_string(min_range) + " and " +
                                                std::to_string(max_range) + " m");
   }
+  return Status::Ok();
+}
+
+Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& rays, double min_range,
+                                    double max_range) {
+  OrganizedCloud cloud;
+  if (Status s = DepthToCloud(frame, rays, min_range, max_range, cloud); !s.ok()) return s;
   return cloud;
 }
 

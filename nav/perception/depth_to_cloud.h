@@ -20,6 +20,11 @@ namespace autochair::nav::perception {
 Result<OrganizedCloud> DepthToCloud(const RgbdFrame& frame, const DepthRays& rays, double min_range,
                                     double max_range);
 
+// The same into `cloud`, reusing its buffers (a stream of frames allocates nothing). On failure
+// `cloud` holds no usable points.
+Status DepthToCloud(const RgbdFrame& frame, const DepthRays& rays, double min_range,
+                    double max_range, OrganizedCloud& cloud);
+
 // Whether pixel (x, y) of a full-resolution depth image (mm, 0 = none) is a mixed pixel: it lies
 // between its left and right (or upper and lower) neighbours with a jump of more than
 // max(5 cm, 3% of its depth) to each, or stands apart from both and lies between the pixels two

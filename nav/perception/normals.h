@@ -32,4 +32,35 @@ struct LocalSurfaces {
 LocalSurfaces EstimateSurfaces(const OrganizedCloud& cloud, const DepthRays& rays,
                                float window = kDefaultNormalWindow);
 
+// EstimateSurfaces for a stream of frames: keeps its scratch buffers and the per-depth
+// constants (window span, depth tolerances; the camera's depths are whole millimetres, so they
+// are tabulated once per millimetre) from call to call. Same results as EstimateSurfaces.
+class SurfaceEstimator {
+ public:
+  // Writes the surfaces of `cloud` into `out`, reusing its buffers.
+  void Estimate(const OrganizedCloud& cloud, const DepthRays& rays, float window,
+                LocalSurfaces& out);
+
+  // Per-depth constants of the neighbourhood test (see normals.cc).
+  struct DepthConstants {
+    float depth = 0.0f;              // m, the depth these are for
+    float jump_per_pixel = 0.0f;     // m per pixel of offset
+    float allowed_k = 0.0f;          // depth tolerance at offset k, m
+    float allowed_2k = 0.0f;         // at 2k, m
+    float allowed_4k = 0.0f;         // at 4k, m
+    float inverse_tolerance = 0.0f;  // allowed second difference of 1/depth, 1/m
+    int k = 1;                       // neighbour offset, pixels
+  };
+
+ private:
+  void Tabulate(float window, float pixel_angle, int max_k, float max_depth);
+
+  std::vector<float> depth_;           // per pixel: depth of a valid point, NaN elsewhere
+  std::vector<float> inverse_;         // per pixel: 1 / depth of a valid point, NaN elsewhere
+  std::vector<DepthConstants> by_mm_;  // index: depth in whole millimetres
+  float window_ = 0.0f;
+  float pixel_angle_ = 0.0f;
+  int max_k_ = 0;
+};
+
 }  // namespace autochair::nav::perception

@@ -100,19 +100,52 @@ Status PerceptionPipeline::CheckFrame(const RgbdFrame& frame, Time now) const {
   return Status::Ok();
 }
 
+struct PerceptionPipeline::Workspace {
+  OrganizedCloud cloud;
+  SurfaceEstimator estimator;
+  LocalSurfaces surfaces;
+  Segmenter segmenter;
+  Segmentation segmentation;
+  LabeledCloud labelled;
+  SpeckleFilter speckles;
+  VoxelGrid voxels;
+};
+
+PerceptionPipeline::WorkspaceSlot::WorkspaceSlot() : workspace_(std::make_unique<Workspace>()) {}
+PerceptionPipeline::WorkspaceSlot::WorkspaceSlot(const WorkspaceSlot&) : WorkspaceSlot() {}
+PerceptionPipeline::WorkspaceSlot::~WorkspaceSlot() = default;
+
+PerceptionPipeline::Workspace* PerceptionPipeline::WorkspaceSlot::TryAcquire() {
+  if (busy_.exchange(true, std::memory_order_acquire)) return nullptr;
+  return workspace_.get();
+}
+
 Result<PerceptionFrame> PerceptionPipeline::Process(const RgbdFrame& frame, Time now) const {
   if (!status_.ok()) return status_;
   if (Status s = CheckFrame(frame, now); !s.ok()) return s;
-  Result<OrganizedCloud> cloud = DepthToCloud(frame, rays_, min_range_, max_range_);
-  if (!cloud.ok()) return cloud.status();
-  LocalSurfaces surfaces = EstimateSurfaces(*cloud, rays_);
-  cloud->points = std::move(surfaces.points);  // denoised: every later step sees less noise
-  const Segmentation segmentation = Segment(*cloud, surfaces.normals, rays_, options_);
+  Workspace* shared = workspace_.TryAcquire();
+  std::unique_ptr<Workspace> temporary;
+  if (shared == nullptr) temporary = std::make_unique<Workspace>();
+  Workspace& ws = shared != nullptr ? *shared : *temporary;
+  struct Releaser {
+    WorkspaceSlot& slot;
+    bool held;
+    ~Releaser() {
+      if (held) slot.Release();
+    }
+  } releaser{workspace_, shared != nullptr};
+
+  OrganizedCloud& cloud = ws.cloud;
+  if (Status s = DepthToCloud(frame, rays_, min_range_, max_range_, cloud); !s.ok()) return s;
+  ws.estimator.Estimate(cloud, rays_, kDefaultNormalWindow, ws.surfaces);
+  // Denoised: every later step sees less noise. Swapped, so both buffers live on.
+  std::swap(cloud.points, ws.surfaces.points);
+  ws.segmenter.Run(cloud, ws.surfaces.normals, rays_, options_, ws.segmentation);
   PerceptionFrame out;
   out.stamp = frame.stamp;
-  LabeledCloud labelled = ToLabeledCloud(*cloud, segmentation);
-  RemoveObstacleSpeckles(labelled, options_.cell_size, options_.min_obstacle_support);
-  out.cloud = VoxelFilter(labelled, options_.voxel_size);
+  ToLabeledCloud(cloud, ws.segmentation, ws.labelled);
+  ws.speckles.Remove(ws.labelled, options_.cell_size, options_.min_obstacle_support);
+  ws.voxels.Filter(ws.labelled, options_.voxel_size, out.cloud);
   ProjectedCells cells = ProjectToCells(out.cloud, options_.cell_size);
   out.obstacle_cells = std::move(cells.obstacle);
   out.dropoff_cells = std::move(cells.dropoff);

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <atomic>
+#include <memory>
+
 #include "nav/core/camera_model.h"
 #include "nav/core/rgbd_frame.h"
 #include "nav/core/status.h"
@@ -29,6 +32,8 @@ class PerceptionPipeline {
   // Precomputes the per-pixel rays and the scan's visible-floor extents.
   PerceptionPipeline(PerceptionOptions options, CameraIntrinsics intrinsics, CameraMount mount);
 
+  // Safe to call from several threads at once; a frame stream on one thread reuses the
+  // pipeline's scratch buffers and allocates only the returned frame.
   Result<PerceptionFrame> Process(const RgbdFrame& frame, Time now) const;
 
   // Ok, or why every Process call will fail (bad options, intrinsics or mount).
@@ -42,6 +47,26 @@ class PerceptionPipeline {
  private:
   Status CheckFrame(const RgbdFrame& frame, Time now) const;
 
+  // Intermediate images and tables of one Process call, kept between calls: scratch, not state
+  // (a copied pipeline starts with its own, empty). A call that finds it in use by another
+  // thread works in a temporary one instead.
+  struct Workspace;
+  class WorkspaceSlot {
+   public:
+    WorkspaceSlot();
+    WorkspaceSlot(const WorkspaceSlot&);
+    WorkspaceSlot& operator=(const WorkspaceSlot&) { return *this; }
+    ~WorkspaceSlot();
+
+    // The slot's workspace, or nullptr when another call holds it; Release it after use.
+    Workspace* TryAcquire();
+    void Release() { busy_.store(false, std::memory_order_release); }
+
+   private:
+    std::unique_ptr<Workspace> workspace_;
+    std::atomic<bool> busy_{false};
+  };
+
   PerceptionOptions options_;
   CameraIntrinsics intrinsics_;
   CameraMount mount_;
@@ -50,6 +75,7 @@ class PerceptionPipeline {
   double max_range_ = 0.0;
   DepthRays rays_;
   ScanProjector scan_;
+  mutable WorkspaceSlot workspace_;
 };
 
 }  // namespace autochair::nav::perception

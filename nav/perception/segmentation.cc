@@ -23,7 +23,7 @@ constexpr float kAbsorbReachWindows = 1.5f;
 struct Context {
   const OrganizedCloud& cloud;
   const std::vector<Eigen::Vector3f>& normals;
-  std::vector<float> height_sigma;  // vertical noise per pixel, m
+  const float* height_sigma;  // vertical noise per pixel, m
 };
 
 // Height q should have on the plane through `a` with normal n, m.
@@ -50,6 +50,13 @@ bool Continues(const Context& c, int p, int q, float max_step) {
 
 Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
                      const DepthRays& rays, const PerceptionOptions& options) {
+  Segmentation out;
+  Segmenter().Run(cloud, normals, rays, options, out);
+  return out;
+}
+
+void Segmenter::Run(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+                    const DepthRays& rays, const PerceptionOptions& options, Segmentation& out) {
   const int w = cloud.width;
   const int h = cloud.height;
   const int n = w * h;
@@ -58,14 +65,19 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
   const float seed_top = static_cast<float>(0.5 * options.ground_centroid_max);
   const float min_up = static_cast<float>(std::cos(DegToRad(options.normal_threshold_deg)));
 
-  Context c{cloud, normals, std::vector<float>(n, 0.0f)};
-  std::vector<std::uint8_t> candidate(n, 0);
-  std::vector<std::uint8_t> ground(n, 0);
-  std::vector<int> queue;
-  queue.reserve(n);
+  height_sigma_.assign(n, 0.0f);
+  candidate_.assign(n, 0);
+  ground_.assign(n, 0);
+  queue_.clear();
+  queue_.reserve(n);
+  const Context c{cloud, normals, height_sigma_.data()};
+  float* height_sigma = height_sigma_.data();
+  std::uint8_t* candidate = candidate_.data();
+  std::uint8_t* ground = ground_.data();
+  std::vector<int>& queue = queue_;
   for (int i = 0; i < n; ++i) {
     if (!cloud.valid(i)) continue;
-    c.height_sigma[i] = AxialDepthSigma(cloud.depth[i]) * rays.vertical_fraction(i);
+    height_sigma[i] = AxialDepthSigma(cloud.depth[i]) * rays.vertical_fraction(i);
     const float z = cloud.points[i].z();
     if (z > max_height || !(normals[i].z() >= min_up)) continue;  // NaN normals fail too
     candidate[i] = 1;
@@ -99,7 +111,8 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
   // Absorb points with spoiled normals that lie on the plane of the ground point they hang on.
   // Each carries its anchor so a chain cannot creep up a wall one small step at a time.
   const float reach = kAbsorbReachWindows * kDefaultNormalWindow;
-  std::vector<int> anchor(n, -1);
+  anchor_.assign(n, -1);
+  int* anchor = anchor_.data();
   for (int p : queue) anchor[p] = p;
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int p = queue[head];
@@ -129,8 +142,8 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
     }
   }
 
-  Segmentation out;
   out.labels.assign(n, PointLabel::kIgnored);
+  out.dropoff_edges.clear();
   const Eigen::Vector3f& origin = rays.origin();
   for (int i = 0; i < n; ++i) {
     const float depth = cloud.depth[i];
@@ -160,11 +173,16 @@ Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vecto
     edge.z() = 0.0f;
     out.dropoff_edges.push_back(edge);
   }
-  return out;
 }
 
 LabeledCloud ToLabeledCloud(const OrganizedCloud& cloud, const Segmentation& segmentation) {
   LabeledCloud out;
+  ToLabeledCloud(cloud, segmentation, out);
+  return out;
+}
+
+void ToLabeledCloud(const OrganizedCloud& cloud, const Segmentation& segmentation,
+                    LabeledCloud& out) {
   // Sized for every pixel (Eigen leaves the points uninitialised), written in place and cut to
   // the points kept: no per-point capacity checks.
   const std::size_t bound = cloud.points.size() + segmentation.dropoff_edges.size();
@@ -184,7 +202,6 @@ LabeledCloud ToLabeledCloud(const OrganizedCloud& cloud, const Segmentation& seg
   }
   out.points.resize(k);
   out.labels.resize(k);
-  return out;
 }
 
 }  // namespace autochair::nav::perception

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "nav/perception/depth_rays.h"
@@ -34,7 +35,25 @@ struct Segmentation {
 Segmentation Segment(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
                      const DepthRays& rays, const PerceptionOptions& options);
 
+// Segment for a stream of frames: keeps its per-pixel scratch between calls and writes into
+// `out` reusing its buffers. Same results as Segment.
+class Segmenter {
+ public:
+  void Run(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+           const DepthRays& rays, const PerceptionOptions& options, Segmentation& out);
+
+ private:
+  std::vector<float> height_sigma_;      // vertical noise per pixel, m
+  std::vector<std::uint8_t> candidate_;  // per pixel: upward normal, below the chair's height
+  std::vector<std::uint8_t> ground_;     // per pixel
+  std::vector<int> queue_;               // ground pixels in the order they were reached
+  std::vector<int> anchor_;              // per pixel: the ground point it was absorbed from
+};
+
 // The valid points with their labels, then the drop-off edges as kDropOff points.
 LabeledCloud ToLabeledCloud(const OrganizedCloud& cloud, const Segmentation& segmentation);
+// The same into `out`, reusing its buffers.
+void ToLabeledCloud(const OrganizedCloud& cloud, const Segmentation& segmentation,
+                    LabeledCloud& out);
 
 }  // namespace autochair::nav::perception

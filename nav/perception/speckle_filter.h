@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include "nav/perception/perception_types.h"
 
 namespace autochair::nav::perception {
@@ -11,5 +13,16 @@ namespace autochair::nav::perception {
 // which would otherwise stand as phantom obstacles. Run it on the per-pixel cloud, before the
 // voxel filter merges points. Returns the number of points dropped.
 int RemoveObstacleSpeckles(LabeledCloud& cloud, double cell_size, int min_support);
+
+// RemoveObstacleSpeckles for a stream of frames: keeps its cell counts between calls (cleared
+// cell by cell, not as a whole). Same results.
+class SpeckleFilter {
+ public:
+  int Remove(LabeledCloud& cloud, double cell_size, int min_support);
+
+ private:
+  std::vector<int> counts_;  // per 2D cell, zero between calls
+  std::vector<int> cell_;    // per point: its cell, or -1
+};
 
 }  // namespace autochair::nav::perception

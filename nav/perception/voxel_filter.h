@@ -1,5 +1,8 @@
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "nav/perception/perception_types.h"
 
 namespace autochair::nav::perception {
@@ -11,6 +14,36 @@ namespace autochair::nav::perception {
 // keeps the order in which voxels were first met, so it is deterministic. Non-finite points are
 // dropped.
 LabeledCloud VoxelFilter(const LabeledCloud& cloud, double voxel_size);
+
+// VoxelFilter for a stream of frames: keeps its hash table and voxel list between calls (the
+// table is cleared entry by entry, not as a whole). Same results as VoxelFilter.
+class VoxelGrid {
+ public:
+  // Writes the filtered cloud into `out` (its buffers reused).
+  void Filter(const LabeledCloud& cloud, double voxel_size, LabeledCloud& out);
+
+ private:
+  struct Voxel {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    int count = 0;
+    PointLabel label = PointLabel::kIgnored;
+  };
+  // Open addressing with linear probing, kept at most half full; key and voxel index side by
+  // side so a probe touches one cache line.
+  struct Entry {
+    std::uint64_t key;
+    int voxel;
+  };
+
+  // The voxel index of `key`, or -1 after inserting it as voxel `next`.
+  int FindOrInsert(std::uint64_t key, int next);
+  void Grow(std::size_t capacity);
+
+  std::vector<Entry> table_;
+  std::vector<std::uint32_t> used_;  // table positions in use, to clear them after a call
+  int shift_ = 0;
+  std::vector<Voxel> voxels_;
+};
 
 // Rank of a label when several share a voxel or a cell: the more dangerous one wins.
 constexpr int LabelPriority(PointLabel label) {

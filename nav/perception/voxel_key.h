@@ -25,6 +25,15 @@ inline std::int64_t GridIndex(float value, float inverse_size) {
   return static_cast<std::int64_t>(std::floor(value * inverse_size));
 }
 
+// GridIndex without the libm floor call: truncation corrected for negative values, exact
+// wherever the float is below 2^30 in magnitude (and the same as GridIndex beyond that).
+inline std::int64_t FastGridIndex(float value, float inverse_size) {
+  const float x = value * inverse_size;
+  if (!(std::abs(x) < 1073741824.0f)) return GridIndex(value, inverse_size);
+  const std::int64_t t = static_cast<std::int64_t>(x);
+  return t - (static_cast<float>(t) > x ? 1 : 0);
+}
+
 // Fibonacci hashing: spreads neighbouring keys across a power-of-two table.
 inline std::size_t HashKey(std::uint64_t key, int shift) {
   return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);

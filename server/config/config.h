@@ -12,6 +12,7 @@
 #include "nav/perception/obstacle_memory.h"
 #include "nav/perception/perception_options.h"
 #include "server/http/http_server_options.h"
+#include "server/runtime/nav_options.h"
 #include "server/runtime/runtime_options.h"
 
 namespace autochair::server {
@@ -74,6 +75,7 @@ struct Config {
   hw::DriverOptions driver;
   nav::perception::PerceptionOptions perception;
   nav::perception::ObstacleMemoryOptions obstacle_memory;
+  NavOptions nav;
 
   template <class V>
   void VisitFields(V& v) {
@@ -86,6 +88,7 @@ struct Config {
     v.Section("driver", driver, "velocity to joystick driver");
     v.Section("perception", perception, "depth frames to obstacles");
     v.Section("obstacle_memory", obstacle_memory, "3D obstacle memory (OctoMap)");
+    v.Section("nav", nav, "navigation: costmaps, planner, controller, navigator, safety gate");
   }
 };
 

@@ -13,6 +13,8 @@
 #include "nav/core/stamped.h"
 #include "nav/core/time.h"
 #include "nav/core/twist.h"
+#include "nav/costmap/costmap.h"
+#include "nav/executive/navigator.h"
 #include "nav/perception/obstacle_memory.h"
 #include "nav/perception/perception_types.h"
 
@@ -24,6 +26,27 @@ struct SimTruth {
   double speed = 0.0;  // m/s
   int contacts = 0;
   std::string last_contact;
+};
+
+// What the navigation stack is doing, for the UI, telemetry, tests and the benchmark.
+struct NavStatus {
+  nav::executive::MissionState mission = nav::executive::MissionState::kIdle;
+  std::optional<nav::executive::NavGoal> goal;  // the waypoint being driven to
+  std::size_t waypoints_left = 0;               // including the current one
+  nav::Status failure;                          // why the last mission failed (ok if it did not)
+  std::shared_ptr<const std::vector<nav::Pose2>> path;  // the global path being followed
+  std::string control_status = "no_path";               // the local controller's, e.g. "following"
+  std::string gate_reason = "ok";                       // the safety gate's last verdict code
+  std::string gate_message;                             // for the rider; empty when ok
+  double control_ms = 0.0;                              // wall time of the last controller step
+  double plan_ms = 0.0;                                 // wall time of the last global plan
+  std::int64_t plans = 0;                               // global plans made so far
+  bool costmaps_current = false;  // false: some layer is stale (the chair stops)
+  // The newest navigator events, oldest first (bounded), and how many there were in all.
+  std::vector<nav::executive::NavigatorEvent> events;
+  std::int64_t events_total = 0;
+  std::shared_ptr<const nav::costmap::Costmap> local_costmap;
+  std::shared_ptr<const nav::costmap::Costmap> global_costmap;
 };
 
 // Everything the stack knows, owned by the tick thread. Stages read and write it in order during
@@ -53,6 +76,8 @@ struct RuntimeState {
   // made) and the chair's map pose (stamped with the odometry it was computed from).
   std::optional<nav::Stamped<nav::Pose2>> map_T_odom;
   std::optional<nav::Stamped<nav::Pose2>> map_T_base;
+
+  NavStatus nav;
 
   // The velocity the navigation stack asks for (after the safety gate), and what the driver
   // sent to the chair for it this tick.

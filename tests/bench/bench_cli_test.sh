@@ -38,6 +38,23 @@ for k in ("median_ms", "p99_ms", "reference_median_ms", "speedup_vs_reference", 
     assert k in m, k
 assert 0 < m["obstacle_recall"] <= 1 and m["failed_frames"] == 0, m
 PY
+maps_dir="$(cd "$(dirname "$0")/../../.." && pwd)/shared/data/maps"
+if [ -f "$maps_dir/freiburg-079.yaml" ]; then
+  "$bin" plan --map "$maps_dir/freiburg-079.yaml" --pairs 5 --seed 3 --json "$work/plan.json" \
+    > /dev/null || fail "plan suite failed"
+  python3 - "$work/plan.json" <<'PY' || fail "plan report lacks its metrics"
+import json, sys
+m = json.load(open(sys.argv[1]))["metrics"]
+for k in ("pairs", "feasible_pairs", "success_rate", "median_ms", "p95_ms", "max_ms",
+          "reference_median_ms", "speedup_vs_reference", "length_ratio_mean", "min_clearance_m"):
+    assert k in m, k
+assert m["pairs"] == 5 and 0 <= m["success_rate"] <= 1, m
+PY
+else
+  echo "skipping the plan suite: no shared maps at $maps_dir"
+fi
+"$bin" plan --pairs 5 2>/dev/null && fail "plan without --map accepted"
+"$bin" plan --map /nonexistent/map.yaml 2>/dev/null && fail "missing map accepted"
 "$bin" sim --world no-such-world 2>/dev/null && fail "unknown world accepted"
 "$bin" nosuch 2>/dev/null && fail "unknown suite accepted"
 "$bin" runtime --bogus 1 2>/dev/null && fail "unknown option accepted"

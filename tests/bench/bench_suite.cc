@@ -36,7 +36,8 @@ nav::Result<double> BenchContext::GetNumber(const std::string& key, double fallb
 }
 
 const std::vector<SuiteInfo>& AllSuites() {
-  static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite(), PerceptionSuite()};
+  static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite(), PerceptionSuite(),
+                                                PlanSuite(), NavSuite()};
   return suites;
 }
 

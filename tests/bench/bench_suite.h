@@ -62,5 +62,7 @@ double Percentile(std::vector<double> samples, double p);
 SuiteInfo RuntimeSuite();
 SuiteInfo SimSuite();
 SuiteInfo PerceptionSuite();
+SuiteInfo PlanSuite();
+SuiteInfo NavSuite();
 
 }  // namespace autochair::bench

@@ -10,22 +10,6 @@
 namespace autochair::server {
 namespace {
 
-// Stands in for the navigation stack: asks for a fixed velocity, refreshed every tick until
-// `until_s`, after which it goes silent (as a crashed planner would).
-class ConstantVelocityStage final : public Stage {
- public:
-  ConstantVelocityStage(nav::Twist twist, double until_s) : twist_(twist), until_s_(until_s) {}
-  std::string_view name() const override { return "constant-velocity"; }
-  void Step(const TickContext& tick, RuntimeState& state) override {
-    if (nav::ToSeconds(tick.now) <= until_s_)
-      state.cmd_vel = nav::Stamped<nav::Twist>{tick.now, twist_};
-  }
-
- private:
-  nav::Twist twist_;
-  double until_s_;
-};
-
 // A 10 m x 10 m room with the chair in the middle: room for the circles the tests drive.
 std::string RoomWorldFile() {
   // One file per test: ctest runs the tests of this file in parallel processes.
@@ -40,15 +24,17 @@ std::string RoomWorldFile() {
   return path;
 }
 
-// The default stack (simulated camera and drive) in lockstep, in the room.
+// The default stack (simulated camera and drive, navigation) in lockstep, in the room, with a
+// goal 3.5 m ahead of the chair.
 struct SimStack {
-  explicit SimStack(double until_s = 1e9) : runtime(cfg.runtime, clock) {
+  SimStack() : runtime(cfg.runtime, clock) {
     cfg.sim.world = RoomWorldFile();
-    runtime.AddStage(std::make_unique<ConstantVelocityStage>(nav::Twist{0.4, 0.2}, until_s));
     auto d = BuildStack(cfg, runtime, clock.Now());
     EXPECT_TRUE(d.ok()) << d.status().ToString();
     if (d.ok()) devices = *d;
+    GoAhead();
   }
+  void GoAhead() { runtime.Post(GoalCommand{{{nav::Pose2(8.5, 5.0, 0.0), ""}}, "test"}); }
   Config cfg;
   nav::ManualClock clock;
   Runtime runtime;
@@ -63,6 +49,7 @@ TEST(StackTest, TheDefaultStackDrivesTheSimulatedChair) {
   ASSERT_TRUE(s.frame);
   ASSERT_TRUE(s.odometry.has_value());
   EXPECT_GT(s.odometry->value.distance_m, 1.0);
+  EXPECT_EQ(s.nav.mission, nav::executive::MissionState::kDriving);
   EXPECT_NE(s.joystick, (hw::JoystickCommand{}));
   ASSERT_TRUE(s.sim.has_value());
   EXPECT_EQ(s.sim->contacts, 0) << s.sim->last_contact;
@@ -97,19 +84,14 @@ TEST(StackTest, TheEstopZeroesTheDriveAndResumeReleasesIt) {
   EXPECT_EQ(run.runtime.state().joystick, (hw::JoystickCommand{}));
   runner.RunFor(std::chrono::seconds(3));  // latency and deceleration
   EXPECT_EQ(run.runtime.state().sim->speed, 0.0);
+  // The stop ended the mission: resuming releases the drive, and a new goal moves the chair.
+  EXPECT_EQ(run.runtime.state().nav.mission, nav::executive::MissionState::kStopped);
   run.runtime.Post(ResumeCommand{"unit"});
   runner.RunFor(std::chrono::seconds(1));
-  EXPECT_NE(run.runtime.state().joystick, (hw::JoystickCommand{}));
-}
-
-TEST(StackTest, AStaleVelocityCommandStopsTheChair) {
-  SimStack run(/*until_s=*/2.0);
-  ASSERT_TRUE(run.devices);
-  LockstepRunner runner(run.runtime, run.clock);
-  runner.RunFor(std::chrono::milliseconds(2300));
-  EXPECT_NE(run.runtime.state().joystick, (hw::JoystickCommand{}));
-  runner.RunFor(std::chrono::milliseconds(100));  // 2.4 s: the last command is 400 ms old
   EXPECT_EQ(run.runtime.state().joystick, (hw::JoystickCommand{}));
+  run.GoAhead();
+  runner.RunFor(std::chrono::seconds(1));
+  EXPECT_NE(run.runtime.state().joystick, (hw::JoystickCommand{}));
 }
 
 }  // namespace

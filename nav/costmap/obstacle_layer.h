@@ -1,0 +1,38 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "nav/costmap/costmap_options.h"
+#include "nav/costmap/layer.h"
+#include "nav/costmap/sensor_data.h"
+
+namespace autochair::nav::costmap {
+
+// Perception's 2D obstacles, kept in a grid of its own: each observation first clears the
+// cells its scan sees through (2D Bresenham ray tracing up to raytrace_max_range), then marks
+// its obstacle points (up to obstacle_max_range). Marks persist until a ray clears them or the
+// rolling window drops them. Cells it has never seen stay unknown and leave the master alone;
+// seen cells combine with the master by maximum (cleared cells make unknown master cells free).
+class ObstacleLayer : public SensorGridLayer {
+ public:
+  explicit ObstacleLayer(const ObstacleLayerOptions& options = {})
+      : SensorGridLayer(options.max_age_s), options_(options) {}
+
+  // Queued; applied at the next UpdateBounds, in order.
+  void AddObservation(ObstacleObservation observation);
+
+  std::string_view name() const override { return "obstacle"; }
+  void UpdateBounds(const Pose2& map_T_base, Bounds& bounds) override;
+
+ private:
+  void Apply(const ObstacleObservation& observation, Bounds& bounds);
+  // Clears the cells from `from` to `to`, the last one only when `include_end`.
+  void ClearRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, bool include_end);
+  void Mark(const Eigen::Vector2d& p);
+
+  ObstacleLayerOptions options_;
+  std::vector<ObstacleObservation> pending_;
+};
+
+}  // namespace autochair::nav::costmap

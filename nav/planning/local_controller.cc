@@ -1,0 +1,431 @@
+#include "nav/planning/local_controller.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "nav/core/angle.h"
+#include "nav/planning/local_motion.h"
+#include "nav/planning/local_option_ranges.h"
+
+namespace autochair::nav::planning {
+namespace {
+
+constexpr double kSharpTurn = 0.6;    // a path turn this sharp (rad within 0.3 m) is a corner
+constexpr double kCornerSpeed = 0.2;  // speed when reaching a corner, m/s
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kPredictionStep = 0.02;  // s
+constexpr double kHistory = 1.0;          // commands kept beyond the latency, s
+constexpr double kStill = 1e-3;           // m/s or rad/s: below this a rate counts as zero
+
+// Moves `value` towards `target` by at most `up` (away from zero) or `down` (towards zero).
+double Ramp(double value, double target, double up, double down) {
+  const bool slowing = std::abs(target) < std::abs(value) || target * value < 0;
+  const double step = slowing ? down : up;
+  return std::clamp(target, value - step, value + step);
+}
+
+// The part of [lo, hi] reachable from `value` within one period (accelerating by at most `up`
+// away from zero, braking by at most `down`): a single value when they do not meet.
+std::pair<double, double> Window(double value, double lo, double hi, double up, double down) {
+  const double reach_lo = value - (value > 0 ? down : up);
+  const double reach_hi = value + (value < 0 ? down : up);
+  if (reach_hi < lo) return {reach_hi, reach_hi};
+  if (reach_lo > hi) return {reach_lo, reach_lo};
+  return {std::max(reach_lo, lo), std::min(reach_hi, hi)};
+}
+
+// Cover of a rectangle by circles along its long axis (see the constructor).
+double CoverRadius(const costmap::Footprint& f, const std::vector<Eigen::Vector2d>& centres) {
+  constexpr double kStep = 0.002;  // m along the outline
+  double worst = 0;
+  const auto corners = f.Corners();
+  for (int e = 0; e < 4; ++e) {
+    const Eigen::Vector2d a = corners[e], b = corners[(e + 1) % 4];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kStep)));
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector2d p = a + (b - a) * i / n;
+      double nearest = kInfinity;
+      for (const Eigen::Vector2d& c : centres) nearest = std::min(nearest, (p - c).norm());
+      worst = std::max(worst, nearest);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+Status LocalControllerOptions::Validate() const {
+  if (Status s = CheckOptionRanges(*this); !s.ok()) return s;
+  if (rotate_done_angle >= rotate_in_place_angle) {
+    return Status::Error("invalid_config", "rotate_done_angle must be below rotate_in_place_angle");
+  }
+  if (rollout_step_s > horizon_s) {
+    return Status::Error("invalid_config", "rollout_step_s exceeds horizon_s");
+  }
+  return Status::Ok();
+}
+
+std::string_view ControlStatusCode(ControlStatus status) {
+  switch (status) {
+    case ControlStatus::kFollowing:
+      return "following";
+    case ControlStatus::kArrived:
+      return "arrived";
+    case ControlStatus::kBlocked:
+      return "blocked";
+    case ControlStatus::kNoPath:
+      return "no_path";
+  }
+  return "unknown";
+}
+
+LocalController::LocalController(LocalControllerOptions options, costmap::Footprint footprint)
+    : options_(options), footprint_(footprint), padded_footprint_(footprint) {
+  assert(options_.Validate().ok());
+  padded_footprint_.front += options_.footprint_padding;
+  padded_footprint_.back -= options_.footprint_padding;
+  padded_footprint_.half_width += options_.footprint_padding;
+  // Circles of the rectangle's half short side along its long axis, at most a radius apart:
+  // distance (from the field) minus radius estimates the clearance, exactly at the sides and
+  // the ends' middles; beyond the padded rectangle's cover radius it is certainly free.
+  const double length = footprint_.front - footprint_.back;
+  const double mid_x = (footprint_.front + footprint_.back) / 2;
+  const bool long_in_x = length >= 2 * footprint_.half_width;
+  circle_radius_ = long_in_x ? footprint_.half_width : length / 2;
+  const double span =
+      long_in_x ? length - 2 * circle_radius_ : 2 * (footprint_.half_width - circle_radius_);
+  const int n = 1 + static_cast<int>(std::ceil(span / circle_radius_ - 1e-9));
+  for (int i = 0; i < n; ++i) {
+    const double t = n == 1 ? 0.0 : -span / 2 + span * i / (n - 1);
+    circles_.push_back(long_in_x ? Eigen::Vector2d(mid_x + t, 0) : Eigen::Vector2d(mid_x, t));
+  }
+  free_distance_ = CoverRadius(padded_footprint_, circles_);
+}
+
+void LocalController::SetPath(std::vector<Pose2> path) {
+  const bool same_goal =
+      !path.empty() && !path_.empty() && IsNear(path.back(), path_.goal(), 0.01, 0.01);
+  path_ = LocalPath(std::move(path));
+  progress_s_ = 0;
+  located_ = false;
+  still_steps_ = 0;
+  if (!same_goal) mode_ = Mode::kFollow;
+}
+
+void LocalController::Reset() {
+  path_ = LocalPath();
+  progress_s_ = 0;
+  located_ = false;
+  still_steps_ = 0;
+  mode_ = Mode::kFollow;
+  sent_.clear();
+}
+
+void LocalController::RecordSent(const Twist& sent) {
+  if (!sent_.empty()) sent_.back().twist = sent;
+}
+
+Pose2 LocalController::Predict(const ControlInput& in, Twist* velocity) const {
+  const Duration latency = FromSeconds(options_.latency_s);
+  // The twist in effect at time t: the last command sent at least a latency earlier.
+  auto effective = [&](Time t) {
+    for (auto it = sent_.rbegin(); it != sent_.rend(); ++it) {
+      if (it->time + latency <= t) return it->twist;
+    }
+    return in.velocity;
+  };
+  Pose2 pose = in.map_T_base;
+  const Time end = in.now + latency;
+  Time t = in.pose_stamp.value_or(in.now);
+  while (t < end) {
+    const Duration step = std::min(FromSeconds(kPredictionStep), end - t);
+    pose = pose * IntegrateTwist(effective(t + step / 2), ToSeconds(step));
+    t += step;
+  }
+  *velocity = sent_.empty() ? in.velocity : sent_.back().twist;
+  return pose;
+}
+
+double LocalController::FieldAt(const Eigen::Vector2d& p) const {
+  // Off the window, read its nearest edge cell: the rollout's end may leave the local map.
+  const double r = distance_.resolution();
+  const Eigen::Vector2d lo = distance_.origin().array() + 0.5 * r;
+  const Eigen::Vector2d hi =
+      lo + r * Eigen::Vector2d(distance_.width() - 1, distance_.height() - 1);
+  const double d = distance_.DistanceAt(p.cwiseMax(lo).cwiseMin(hi));
+  return std::isfinite(d) ? d : 1e9;
+}
+
+bool LocalController::PoseClear(const Pose2& pose, double* clearance) const {
+  double nearest = kInfinity;
+  for (const Eigen::Vector2d& c : circles_) nearest = std::min(nearest, FieldAt(pose * c));
+  *clearance = std::max(0.0, nearest - circle_radius_);
+  // The field is between cell centres and FootprintCost counts cells half a cell beyond the
+  // outline: 1.5 cells cover both.
+  if (nearest > free_distance_ + 1.5 * map_->resolution()) return true;
+  const costmap::Cost unknown =
+      options_.unknown_is_obstacle ? costmap::kLethalCost : costmap::kFreeCost;
+  return costmap::FootprintCost(*map_, pose, padded_footprint_, unknown) < costmap::kLethalCost;
+}
+
+bool LocalController::RolloutClear(const Pose2& start, const Twist& first, bool braking,
+                                   double duration, double* clearance, Pose2* end) const {
+  const double dt = options_.rollout_step_s;
+  const double decel = options_.max_decel * dt, angular = options_.max_angular_accel * dt;
+  Pose2 pose = start;
+  Twist twist = first;
+  double least = kInfinity;
+  double elapsed = 0.0;
+  bool still = false;
+  while (elapsed < duration - 1e-9 && !still) {
+    const double step = std::min(dt, duration - elapsed);
+    if (braking && elapsed >= options_.control_period_s - 1e-9) {
+      twist = Twist{Ramp(twist.linear, 0.0, 0.0, decel), Ramp(twist.angular, 0.0, 0.0, angular)};
+      still = std::abs(twist.linear) < kStill && std::abs(twist.angular) < kStill;
+    }
+    pose = pose * IntegrateTwist(twist, step);
+    elapsed += step;
+    double c = 0;
+    if (!PoseClear(pose, &c)) return false;
+    least = std::min(least, c);
+  }
+  *clearance = least;
+  *end = pose;
+  return true;
+}
+
+std::optional<Twist> LocalController::Sample(const Pose2& start, const Twist& from,
+                                             double speed_cap, double s_start, ControlOutput* out,
+                                             bool* progressing) const {
+  const LocalControllerOptions& o = options_;
+  const double dt = o.control_period_s;
+  const auto [v_lo, v_hi] = Window(from.linear, 0.0, std::min(speed_cap, o.max_speed),
+                                   o.max_accel * dt, o.max_decel * dt);
+  const auto [w_lo, w_hi] = Window(from.angular, -o.max_turn_rate, o.max_turn_rate,
+                                   o.max_angular_accel * dt, o.max_angular_accel * dt);
+  // The carrot comes nearer as the chair slows (near obstacles, into doorways), so a slow chair
+  // tracks the path's corners instead of cutting them: about 1.5 s of travel ahead.
+  const double lookahead = o.lookahead_m;
+  // Never aim past a sharp corner: the chair drives to it and turns there, instead of cutting
+  // it (into a door jamb).
+  const double corner = path_.NextCorner(s_start, s_start + lookahead, kSharpTurn);
+  const Eigen::Vector2d carrot = path_.At(std::min(s_start + lookahead, corner)).point;
+  const double s_window = o.horizon_s * o.max_speed + 1.0;
+  const int nv = v_hi > v_lo ? o.linear_samples : 1;
+  const int nw = w_hi > w_lo ? o.angular_samples : 1;
+  double best_cost = kInfinity;
+  std::optional<Twist> best;
+  bool can_drive = false;  // some constant-speed rollout that moves is admissible
+  // Row -1 brakes to a stop after the first period: the way out when every constant-speed
+  // rollout would collide within the horizon.
+  for (int i = -1; i < nv; ++i) {
+    const bool braking = i < 0;
+    const double v = braking || nv == 1 ? v_lo : v_lo + (v_hi - v_lo) * i / (nv - 1);
+    for (int j = 0; j < nw; ++j) {
+      const double w = nw == 1 ? w_lo : w_lo + (w_hi - w_lo) * j / (nw - 1);
+      const Twist twist{v, w};
+      ++out->rollouts;
+      double clearance = 0;
+      Pose2 end;
+      if (!RolloutClear(start, twist, braking, o.horizon_s, &clearance, &end)) continue;
+      ++out->admissible;
+      if (!braking && v > kStill) can_drive = true;
+      const PathPoint near = path_.Nearest(end.translation(), s_start - 0.5, s_start + s_window);
+      const double heading = std::abs(NormalizeAngle(end.yaw() - near.yaw));
+      // Distance from the path along the way too, not only at the end: an arc that leaves the
+      // path and comes back (cutting a corner into a doorway) is not as good as one that stays.
+      double off_path = near.distance;
+      if (!braking) {
+        for (const double f : {1.0 / 3.0, 2.0 / 3.0}) {
+          const Pose2 mid = start * IntegrateTwist(twist, f * o.horizon_s);
+          off_path += path_.Nearest(mid.translation(), s_start - 0.5, s_start + s_window).distance;
+        }
+        off_path /= 3.0;
+      }
+      const double tight = std::max(0.0, o.comfort_clearance - clearance) / o.comfort_clearance;
+      const double cost = o.path_weight * off_path +
+                          o.carrot_weight * (end.translation() - carrot).norm() +
+                          o.heading_weight * heading + o.obstacle_weight * tight * tight +
+                          o.speed_weight * (1.0 - v / o.max_speed) +
+                          o.smoothness_weight * std::abs(w - from.angular) /
+                              std::max(1e-9, o.max_angular_accel * dt);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = twist;
+      }
+    }
+  }
+  *progressing = can_drive;
+  return best;
+}
+
+std::optional<Twist> LocalController::TurnOnTheSpot(const Pose2& start, const Twist& from,
+                                                    double yaw_error) const {
+  const LocalControllerOptions& o = options_;
+  const double dt = o.control_period_s;
+  // Slow enough to stop at the target: w <= sqrt(2 alpha e), with half the limit in reserve.
+  const double rate = std::clamp(std::sqrt(o.max_angular_accel * std::abs(yaw_error)),
+                                 o.min_turn_rate, o.max_turn_rate);
+  const Twist twist{Ramp(from.linear, 0.0, 0.0, o.max_decel * dt),
+                    Ramp(from.angular, std::copysign(rate, yaw_error), o.max_angular_accel * dt,
+                         o.max_angular_accel * dt)};
+  const double duration = std::clamp(
+      std::abs(yaw_error) / std::max(std::abs(twist.angular), o.min_turn_rate), dt, o.horizon_s);
+  double clearance = 0;
+  Pose2 end;
+  if (!RolloutClear(start, twist, false, duration, &clearance, &end)) return std::nullopt;
+  return twist;
+}
+
+Twist LocalController::Brake(const Twist& from) const {
+  const double dt = options_.control_period_s;
+  return Twist{Ramp(from.linear, 0.0, 0.0, options_.max_decel * dt),
+               Ramp(from.angular, 0.0, 0.0, options_.max_angular_accel * dt)};
+}
+
+ControlOutput LocalController::Finish(ControlOutput out, const Twist& command, Time now) {
+  out.command = command;
+  sent_.push_back({now, command});
+  const Time oldest = now - FromSeconds(options_.latency_s + kHistory);
+  while (!sent_.empty() && sent_.front().time < oldest) sent_.pop_front();
+  map_ = nullptr;
+  return out;
+}
+
+ControlOutput LocalController::Step(const ControlInput& in) {
+  const LocalControllerOptions& o = options_;
+  ControlOutput out;
+  Twist from;
+  const Pose2 predicted = Predict(in, &from);
+  out.predicted_pose = predicted;
+  if (path_.empty()) {
+    out.status = ControlStatus::kNoPath;
+    return Finish(out, Twist{}, in.now);
+  }
+  if (in.local_costmap == nullptr) {
+    out.status = ControlStatus::kBlocked;
+    return Finish(out, Twist{}, in.now);
+  }
+  map_ = in.local_costmap;
+  // Clearances matter up to where the footprint is surely free plus the comfort band; the
+  // bounded transform is exact that far and several times faster.
+  const double reach =
+      free_distance_ + circle_radius_ + o.comfort_clearance + 2 * map_->resolution();
+  if (o.unknown_is_obstacle) {
+    obstacles_ = *map_;
+    for (costmap::Cost& c : obstacles_.costs()) {
+      if (c == costmap::kNoInformation) c = costmap::kLethalCost;
+    }
+    costmap::ComputeDistanceField(obstacles_, distance_, reach);
+  } else {
+    costmap::ComputeDistanceField(*map_, distance_, reach);
+  }
+
+  const double s_lo = located_ ? progress_s_ - 0.5 : 0.0;
+  const double s_hi = located_ ? progress_s_ + 2.0 : path_.length();
+  const PathPoint near = path_.Nearest(predicted.translation(), s_lo, s_hi);
+  progress_s_ = near.s;
+  located_ = true;
+  out.cross_track_m = near.distance;
+  out.remaining_m = path_.length() - near.s;
+  const Pose2& goal = path_.goal();
+  const double to_goal = (goal.translation() - predicted.translation()).norm();
+  const bool stopped = std::abs(from.linear) <= o.max_decel * o.control_period_s + 1e-9 &&
+                       std::abs(from.angular) <= o.max_angular_accel * o.control_period_s + 1e-9;
+
+  if (mode_ == Mode::kArrived) {
+    out.status = ControlStatus::kArrived;
+    return Finish(out, Twist{}, in.now);
+  }
+  // Hysteresis: once within the tolerance, only drifting twice as far resumes the approach.
+  if (mode_ == Mode::kAlignToGoal && to_goal > 2 * o.xy_goal_tolerance) mode_ = Mode::kFollow;
+  if (mode_ != Mode::kAlignToGoal && to_goal <= o.xy_goal_tolerance) mode_ = Mode::kAlignToGoal;
+
+  out.status = ControlStatus::kFollowing;
+  if (mode_ == Mode::kAlignToGoal) {
+    const double error = NormalizeAngle(goal.yaw() - predicted.yaw());
+    if (std::abs(error) <= o.yaw_goal_tolerance) {
+      if (stopped) {
+        mode_ = Mode::kArrived;
+        out.status = ControlStatus::kArrived;
+        return Finish(out, Twist{}, in.now);
+      }
+      return Finish(out, Brake(from), in.now);
+    }
+    // Aim inside the tolerance so the turn ends within it.
+    const double aim = error - std::copysign(o.yaw_goal_tolerance / 2, error);
+    if (auto turn = TurnOnTheSpot(predicted, from, aim)) return Finish(out, *turn, in.now);
+    out.status = ControlStatus::kBlocked;
+    return Finish(out, stopped ? Twist{} : Brake(from), in.now);
+  }
+
+  // Heading error to a point a little ahead on the path.
+  const PathPoint ahead = path_.At(near.s + o.rotate_lookahead_m);
+  const Eigen::Vector2d to_ahead = ahead.point - predicted.translation();
+  const double heading =
+      to_ahead.norm() > 0.05 ? std::atan2(to_ahead.y(), to_ahead.x()) : ahead.yaw;
+  const double heading_error = NormalizeAngle(heading - predicted.yaw());
+  if (mode_ == Mode::kFollow && std::abs(heading_error) > o.rotate_in_place_angle) {
+    mode_ = Mode::kTurnToPath;
+  }
+  // Leave the turn once nearly aligned and no longer turning fast, so the sampler starts calm.
+  if (mode_ == Mode::kTurnToPath && std::abs(heading_error) < o.rotate_done_angle &&
+      std::abs(from.angular) <= 2 * o.max_angular_accel * o.control_period_s + 1e-9) {
+    mode_ = Mode::kFollow;
+  }
+  if (mode_ == Mode::kTurnToPath) {
+    if (auto turn = TurnOnTheSpot(predicted, from, heading_error)) {
+      return Finish(out, *turn, in.now);
+    }
+    mode_ = Mode::kFollow;  // no room to turn here: let the sampler find an arc
+  }
+
+  // Approach the goal, and any obstacle on the path, no faster than sqrt(2 a d), with half the
+  // braking limit in reserve.
+  const double obstacle = ObstacleOnPath(near.s);
+  const double to_obstacle = obstacle - o.blocked_margin_m;
+  double cap =
+      std::max(o.min_approach_speed, std::sqrt(o.max_decel * std::max(0.0, out.remaining_m)));
+  if (std::isfinite(obstacle))
+    cap = std::min(cap, std::sqrt(o.max_decel * std::max(0.0, to_obstacle)));
+  // Arrive at a sharp corner slowly enough to turn there.
+  const double to_corner =
+      path_.NextCorner(near.s, near.s + o.lookahead_m + 1.0, kSharpTurn) - near.s;
+  if (to_corner < o.lookahead_m + 1.0 && near.s + to_corner < path_.length() - 1e-6) {
+    cap = std::min(cap,
+                   std::sqrt(kCornerSpeed * kCornerSpeed + o.max_decel * std::max(0.0, to_corner)));
+  }
+  bool progressing = false;
+  const std::optional<Twist> best = Sample(predicted, from, cap, near.s, &out, &progressing);
+  if (!best) {
+    // Even braking collides: stop as hard as the drive can (the safety gate would too).
+    out.status = ControlStatus::kBlocked;
+    return Finish(out, Twist{}, in.now);
+  }
+  const bool standing = std::abs(best->linear) < kStill && std::abs(best->angular) < kStill;
+  still_steps_ = standing && stopped ? still_steps_ + 1 : 0;
+  const bool stalled = still_steps_ * o.control_period_s >= o.stall_time_s;
+  if (!progressing || stalled || (to_obstacle <= 0.05 && stopped)) {
+    out.status = ControlStatus::kBlocked;
+    return Finish(out, stopped ? Twist{} : *best, in.now);
+  }
+  return Finish(out, *best, in.now);
+}
+
+double LocalController::ObstacleOnPath(double s) const {
+  constexpr double kStep = 0.1;  // m
+  for (double ds = kStep; ds <= options_.path_check_m + 1e-9; ds += kStep) {
+    const PathPoint p = path_.At(s + ds);
+    if (costmap::FootprintInCollision(*map_, Pose2(p.point.x(), p.point.y(), p.yaw), footprint_,
+                                      options_.unknown_is_obstacle)) {
+      return ds;
+    }
+    if (p.s >= path_.length()) break;
+  }
+  return kInfinity;
+}
+
+}  // namespace autochair::nav::planning

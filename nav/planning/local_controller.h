@@ -1,0 +1,211 @@
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "nav/core/options.h"
+#include "nav/core/pose2.h"
+#include "nav/core/status.h"
+#include "nav/core/time.h"
+#include "nav/core/twist.h"
+#include "nav/costmap/costmap.h"
+#include "nav/costmap/footprint.h"
+#include "nav/costmap/inflation.h"
+#include "nav/planning/local_path.h"
+
+namespace autochair::nav::planning {
+
+// The local controller's settings. Speeds stay under the chair's limits (ChairModel: 1.6 m/s,
+// 1.5 rad/s, 0.8 m/s^2); the gentle start (max_accel) keeps the casters from swinging the chair.
+struct LocalControllerOptions {
+  double max_speed = 1.0;              // cruising speed indoors, m/s
+  double max_turn_rate = 1.0;          // rad/s
+  double max_accel = 0.5;              // speeding up, m/s^2
+  double max_decel = 0.8;              // slowing down, m/s^2
+  double max_angular_accel = 1.5;      // rad/s^2, both ways
+  double control_period_s = 0.1;       // one Step per period (10 Hz), s
+  double latency_s = 0.25;             // from command to wheels: the pose is predicted this far, s
+  double xy_goal_tolerance = 0.1;      // arrived within this of the goal position, m
+  double yaw_goal_tolerance = 0.15;    // then turned to within this of the goal's yaw, rad
+  double horizon_s = 1.7;              // each candidate is rolled out this long, s
+  double rollout_step_s = 0.1;         // between the poses checked along a rollout, s
+  int linear_samples = 7;              // speeds sampled in the dynamic window
+  int angular_samples = 15;            // yaw rates sampled in the dynamic window
+  double lookahead_m = 1.5;            // the carrot is this far along the path, m
+  double rotate_in_place_angle = 1.0;  // heading error that makes the chair turn on the spot, rad
+  double rotate_done_angle = 0.3;      // ...until the error is below this, rad
+  double rotate_lookahead_m = 0.6;     // the heading error is measured to this point ahead, m
+  double footprint_padding = 0.05;     // margin around the chair for rejecting rollouts, m
+  double comfort_clearance = 0.3;      // closer than this to an obstacle costs, m
+  double min_approach_speed = 0.05;    // the goal approach never slows below this, m/s
+  double min_turn_rate = 0.1;          // turning on the spot never slows below this, rad/s
+  double path_weight = 1.0;            // per m of the rollout's end from the path
+  double carrot_weight = 1.0;          // per m of the rollout's end from the carrot
+  double heading_weight = 0.4;         // per rad of the end's heading against the path
+  double obstacle_weight = 0.6;        // at zero clearance (quadratic up to comfort_clearance)
+  double speed_weight = 0.2;           // for standing still instead of driving at max_speed
+  double smoothness_weight = 0.01;     // per full window of yaw rate change
+  double path_check_m = 3.0;           // the path this far ahead is checked for obstacles on it, m
+  double blocked_margin_m = 0.3;       // stop this far (along the path) before an obstacle on it, m
+  double stall_time_s = 2.0;           // standing still this long short of the goal is blocked, s
+  bool unknown_is_obstacle = false;    // unknown cells reject rollouts (off: the camera's blind
+                                       // spots behind and beside the chair are unknown)
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("max_speed", max_speed, "cruising speed, m/s", Range{0.1, 1.6});
+    v.Field("max_turn_rate", max_turn_rate, "yaw rate limit, rad/s", Range{0.1, 1.5});
+    v.Field("max_accel", max_accel, "acceleration limit, m/s^2", Range{0.05, 0.8});
+    v.Field("max_decel", max_decel, "deceleration limit, m/s^2", Range{0.05, 2.0});
+    v.Field("max_angular_accel", max_angular_accel, "yaw acceleration limit, rad/s^2",
+            Range{0.1, 5.0});
+    v.Field("control_period_s", control_period_s, "control period, s", Range{0.02, 0.5});
+    v.Field("latency_s", latency_s, "command latency compensated by prediction, s",
+            Range{0.0, 1.0});
+    v.Field("xy_goal_tolerance", xy_goal_tolerance, "goal position tolerance, m", Range{0.02, 1.0});
+    v.Field("yaw_goal_tolerance", yaw_goal_tolerance, "goal yaw tolerance, rad", Range{0.02, 3.2});
+    v.Field("horizon_s", horizon_s, "rollout horizon, s", Range{0.3, 5.0});
+    v.Field("rollout_step_s", rollout_step_s, "rollout check step, s", Range{0.02, 0.5});
+    v.Field("linear_samples", linear_samples, "speeds sampled", Range{2, 41});
+    v.Field("angular_samples", angular_samples, "yaw rates sampled", Range{3, 81});
+    v.Field("lookahead_m", lookahead_m, "carrot distance along the path, m", Range{0.2, 5.0});
+    v.Field("rotate_in_place_angle", rotate_in_place_angle,
+            "heading error that makes the chair turn on the spot, rad", Range{0.2, 3.2});
+    v.Field("rotate_done_angle", rotate_done_angle, "heading error that ends turning on the spot",
+            Range{0.05, 3.0});
+    v.Field("rotate_lookahead_m", rotate_lookahead_m, "distance of the heading reference, m",
+            Range{0.1, 3.0});
+    v.Field("footprint_padding", footprint_padding, "rollout rejection margin, m", Range{0.0, 0.5});
+    v.Field("comfort_clearance", comfort_clearance, "clearance below which rollouts cost, m",
+            Range{0.01, 2.0});
+    v.Field("min_approach_speed", min_approach_speed, "slowest goal approach, m/s",
+            Range{0.01, 0.5});
+    v.Field("min_turn_rate", min_turn_rate, "slowest turn on the spot, rad/s", Range{0.01, 1.0});
+    v.Field("path_weight", path_weight, "cost per m from the path", Range{0, 100});
+    v.Field("carrot_weight", carrot_weight, "cost per m from the carrot", Range{0, 100});
+    v.Field("heading_weight", heading_weight, "cost per rad of heading error", Range{0, 100});
+    v.Field("obstacle_weight", obstacle_weight, "cost at zero clearance", Range{0, 100});
+    v.Field("speed_weight", speed_weight, "cost of standing still", Range{0, 100});
+    v.Field("smoothness_weight", smoothness_weight, "cost of changing the yaw rate", Range{0, 100});
+    v.Field("path_check_m", path_check_m, "path checked ahead for obstacles on it, m",
+            Range{0.5, 10.0});
+    v.Field("blocked_margin_m", blocked_margin_m, "stop this far before an obstacle on the path, m",
+            Range{0.0, 2.0});
+    v.Field("stall_time_s", stall_time_s, "standing still this long is blocked, s",
+            Range{0.2, 30.0});
+    v.Field("unknown_is_obstacle", unknown_is_obstacle, "unknown cells reject rollouts");
+  }
+  Status Validate() const;
+};
+
+enum class ControlStatus {
+  kFollowing,  // driving along the path (or turning towards it, or slowing for an obstacle)
+  kArrived,    // within both goal tolerances and stopped; stays so until a new goal
+  kBlocked,    // no admissible rollout makes progress: braking or stopped
+  kNoPath,     // no path set
+};
+// "following", "arrived", "blocked", "no_path".
+std::string_view ControlStatusCode(ControlStatus status);
+
+struct ControlInput {
+  Time now{};
+  Pose2 map_T_base;                // pose estimate in the costmap's frame
+  std::optional<Time> pose_stamp;  // when map_T_base was true; nullopt: at `now`
+  Twist velocity;                  // measured (odometry); used until commands have been sent
+  const costmap::Costmap* local_costmap = nullptr;  // not owned; null: blocked
+};
+
+struct ControlOutput {
+  Twist command;
+  ControlStatus status = ControlStatus::kNoPath;
+  Pose2 predicted_pose;      // where the command will take effect (now + latency)
+  double cross_track_m = 0;  // predicted pose from the path, m
+  double remaining_m = 0;    // along the path to the goal, m
+  int rollouts = 0;          // candidates evaluated
+  int admissible = 0;        // of which collision-free
+};
+
+// A sampled (DWA-style) local controller for a differential drive, one Step per control period.
+//
+// Each step predicts the pose at now + latency from the pose estimate and the commands already
+// sent but not yet effective, samples (v, w) in the window reachable from the last command
+// within one period, rolls each out for the horizon, rejects those whose padded footprint
+// touches a lethal cell, and picks the cheapest by distance from the path, distance from a
+// carrot ahead on the path, heading against the path, clearance, speed and smoothness. It does
+// not detour round an obstacle on the path (the 1 Hz global replan does): it stops
+// blocked_margin_m before it and reports blocked, as it does when it stands still too long. A large
+// heading error is first turned away on the spot; the goal is approached no faster than
+// sqrt(2 a d); within the xy tolerance the chair stops, turns to the goal's yaw and then stays
+// arrived (no re-approach, no oscillation) until a path to another goal is set.
+class LocalController {
+ public:
+  // Debug builds abort on options that fail Validate().
+  LocalController(LocalControllerOptions options, costmap::Footprint footprint);
+
+  // A new path (map frame, start to goal). A path to the same goal as the current one (a 1 Hz
+  // replan) keeps the arrival state and the command history; an empty path clears it.
+  void SetPath(std::vector<Pose2> path);
+  // Forgets the path, the arrival state and the command history (after a stop or a recovery).
+  void Reset();
+  // The command actually sent for the last Step, when the safety gate limited or zeroed it: the
+  // prediction and the acceleration window then start from what the chair was really told.
+  void RecordSent(const Twist& sent);
+
+  ControlOutput Step(const ControlInput& input);
+
+  const LocalControllerOptions& options() const { return options_; }
+  const LocalPath& path() const { return path_; }
+
+ private:
+  enum class Mode { kFollow, kTurnToPath, kAlignToGoal, kArrived };
+  struct Sent {
+    Time time;
+    Twist twist;
+  };
+
+  // The pose at now + latency, and the velocity then (the last command sent, or the measured
+  // velocity before any).
+  Pose2 Predict(const ControlInput& in, Twist* velocity) const;
+  // The best admissible sample in the dynamic window around `from`; nullopt when none is.
+  // `progressing` is false when no admissible rollout drives on (only braking ones are left).
+  std::optional<Twist> Sample(const Pose2& start, const Twist& from, double speed_cap,
+                              double s_start, ControlOutput* out, bool* progressing) const;
+  // Rolls `first` out for `duration` s from `start` (with `braking`, slowing down at the
+  // limits after the first period); true when the padded footprint stays clear. Returns the
+  // smallest clearance estimate (m) and the last pose.
+  bool RolloutClear(const Pose2& start, const Twist& first, bool braking, double duration,
+                    double* clearance, Pose2* end) const;
+  bool PoseClear(const Pose2& pose, double* clearance) const;
+  // The distance field at p, m, clamped onto the window; large beyond its bound.
+  double FieldAt(const Eigen::Vector2d& p) const;
+  // Turns on the spot through `yaw_error` (rad, the sign says which way) while braking v;
+  // nullopt if that would collide.
+  std::optional<Twist> TurnOnTheSpot(const Pose2& start, const Twist& from, double yaw_error) const;
+  // Arc length ahead of s (m) where the chair's rectangle, set on the path facing along it, first
+  // touches a lethal cell; infinity when clear for path_check_m.
+  double ObstacleOnPath(double s) const;
+  // One period of braking from `from` at the limits.
+  Twist Brake(const Twist& from) const;
+  ControlOutput Finish(ControlOutput out, const Twist& command, Time now);
+
+  LocalControllerOptions options_;
+  costmap::Footprint footprint_;          // unpadded
+  costmap::Footprint padded_footprint_;   // for rejecting rollouts
+  std::vector<Eigen::Vector2d> circles_;  // base-frame centres of circles covering the footprint
+  double circle_radius_ = 0;              // their radius: clearance = distance - radius
+  double free_distance_ = 0;  // distance at every centre beyond which the padded footprint is free
+
+  LocalPath path_;
+  double progress_s_ = 0;  // arc length reached, m
+  bool located_ = false;   // progress_s_ is known (false: search the whole path)
+  int still_steps_ = 0;    // consecutive steps commanding zero while following
+  Mode mode_ = Mode::kFollow;
+  std::deque<Sent> sent_;                  // recent commands, oldest first
+  const costmap::Costmap* map_ = nullptr;  // during Step only
+  costmap::DistanceField distance_;        // of the current Step's costmap (bounded)
+  costmap::Costmap obstacles_;             // scratch: unknown as lethal, when asked
+};
+
+}  // namespace autochair::nav::planning

@@ -1,0 +1,37 @@
+#pragma once
+
+#include "nav/costmap/costmap_options.h"
+#include "nav/executive/navigator.h"
+#include "nav/executive/safety_gate.h"
+#include "nav/planning/global_planner_options.h"
+#include "nav/planning/local_controller.h"
+#include "server/runtime/localization_options.h"
+
+namespace autochair::server {
+
+// The navigation stack's settings: one section per module.
+struct NavOptions {
+  nav::costmap::CostmapOptions costmap;
+  nav::planning::GlobalPlannerOptions planner;
+  nav::planning::LocalControllerOptions controller;
+  nav::executive::NavigatorOptions navigator;
+  nav::executive::SafetyGateOptions safety;  // limits only: the gate itself is always on
+  LocalizationOptions localization;
+  // The world whose ground-truth map the stack navigates on (bundled name or file); empty: the
+  // simulated world's own. Another world makes the map out of date on purpose (moved furniture).
+  std::string map_world;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("map_world", map_world,
+            "world whose ground-truth map the stack navigates on (empty = the simulated one)");
+    v.Section("costmap", costmap, "global and local costmaps and their layers");
+    v.Section("planner", planner, "the global planner");
+    v.Section("controller", controller, "the local controller");
+    v.Section("navigator", navigator, "missions, waiting and recoveries");
+    v.Section("safety", safety, "the safety gate's limits (the gate cannot be turned off)");
+    v.Section("localization", localization, "where the map pose comes from");
+  }
+};
+
+}  // namespace autochair::server

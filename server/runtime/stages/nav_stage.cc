@@ -1,0 +1,292 @@
+#include "server/runtime/stages/nav_stage.h"
+
+#include <chrono>
+
+#include "nav/core/angle.h"
+#include "nav/core/log.h"
+#include "nav/executive/safety_gate.h"
+
+namespace autochair::server {
+namespace {
+
+constexpr std::size_t kMaxEvents = 32;     // kept for the UI
+constexpr double kPoseHistoryS = 2.0;      // map poses kept to place older frames, s
+constexpr double kPoseExtrapolateS = 0.2;  // a frame this much newer than the pose still fits, s
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+// The global planner on the global costmap, as the navigator sees it.
+class NavStage::Planner final : public nav::executive::PlannerPort {
+ public:
+  Planner(const nav::planning::GlobalPlannerOptions& options,
+          const nav::costmap::Footprint& footprint, const nav::costmap::CostmapStack& global)
+      : planner_(options, footprint, global.inflation()), global_(global) {}
+
+  nav::executive::PlanOutcome Plan(const nav::Pose2& start, const nav::Pose2& goal) override {
+    if (!has_map) {
+      return {nav::Status::Error("no_map", "No map is loaded, so there is no route to plan"),
+              {},
+              false};
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    nav::planning::PlanResult result = planner_.Plan(global_.costmap(), start, goal);
+    plan_ms = MsSince(t0);
+    ++plans;
+    return {result.status, std::move(result.path.poses), false};
+  }
+
+  bool has_map = false;
+  double plan_ms = 0.0;
+  std::int64_t plans = 0;
+
+ private:
+  nav::planning::GlobalPlanner planner_;
+  const nav::costmap::CostmapStack& global_;
+};
+
+// The local controller on the rolling costmap, as the navigator sees it.
+class NavStage::Follower final : public nav::executive::FollowerPort {
+ public:
+  Follower(const nav::planning::LocalControllerOptions& options,
+           const nav::costmap::Footprint& footprint, const nav::costmap::CostmapStack& local)
+      : controller_(options, footprint), local_(local) {}
+
+  void SetPath(const std::vector<nav::Pose2>& path) override { controller_.SetPath(path); }
+  void Reset() override { controller_.Reset(); }
+  nav::executive::FollowOutcome Follow(const nav::Pose2& map_T_base, const nav::Twist& velocity,
+                                       nav::Time now) override {
+    nav::planning::ControlInput in;
+    in.now = now;
+    in.map_T_base = map_T_base;
+    in.pose_stamp = pose_stamp;
+    in.velocity = velocity;
+    in.local_costmap = &local_.costmap();
+    const auto t0 = std::chrono::steady_clock::now();
+    last = controller_.Step(in);
+    control_ms = MsSince(t0);
+    switch (last.status) {
+      case nav::planning::ControlStatus::kFollowing:
+        return {last.command, nav::executive::FollowStatus::kFollowing};
+      case nav::planning::ControlStatus::kArrived:
+        return {{}, nav::executive::FollowStatus::kArrived};
+      case nav::planning::ControlStatus::kBlocked:
+      case nav::planning::ControlStatus::kNoPath:
+        break;
+    }
+    return {{}, nav::executive::FollowStatus::kBlocked};
+  }
+  void RecordSent(const nav::Twist& sent) { controller_.RecordSent(sent); }
+
+  std::optional<nav::Time> pose_stamp;
+  nav::planning::ControlOutput last;
+  double control_ms = 0.0;
+
+ private:
+  nav::planning::LocalController controller_;
+  const nav::costmap::CostmapStack& local_;
+};
+
+NavStage::NavStage(const NavOptions& options, const nav::ChairModel& chair,
+                   std::optional<NavMap> map)
+    : options_(options),
+      chair_(chair),
+      footprint_(nav::costmap::Footprint::FromChair(chair)),
+      global_(nav::costmap::CostmapStack::Global(options.costmap, footprint_)),
+      local_(nav::costmap::CostmapStack::Local(options.costmap, footprint_)),
+      planner_(std::make_unique<Planner>(options.planner, footprint_, global_)),
+      follower_(std::make_unique<Follower>(options.controller, footprint_, local_)),
+      navigator_(options.navigator, *planner_, *follower_) {
+  if (map) SetMap(std::move(*map));
+}
+
+NavStage::~NavStage() = default;
+
+void NavStage::SetMap(NavMap map) {
+  global_.SetMap(map.grid, map.version);
+  local_.SetMap(map.grid, map.version);
+  planner_->has_map = true;
+  map_ = std::move(map);
+  global_version_ = 0;  // forces a global update on the next tick
+}
+
+void NavStage::OnCommand(const Command& command, RuntimeState& state) {
+  if (const auto* goal = std::get_if<GoalCommand>(&command)) {
+    std::vector<nav::executive::NavGoal> goals;
+    for (const GoalSpec& spec : goal->goals) {
+      if (spec.pose) {
+        goals.push_back({*spec.pose, spec.destination});
+        continue;
+      }
+      const Destination* found = nullptr;
+      if (map_) {
+        for (const Destination& d : map_->destinations) {
+          if (d.name == spec.destination) found = &d;
+        }
+      }
+      if (!found) {
+        events_.push_back({state.now, navigator_.state(), "unknown_destination",
+                           "There is no destination called \"" + spec.destination + "\"."});
+        ++events_total_;
+        return;
+      }
+      goals.push_back({found->pose, found->name});
+    }
+    if (nav::Status s = navigator_.Start(std::move(goals), state.now); !s.ok()) {
+      events_.push_back({state.now, navigator_.state(), s.code(), s.message()});
+      ++events_total_;
+    }
+  } else if (const auto* cancel = std::get_if<CancelCommand>(&command)) {
+    navigator_.Cancel(state.now, cancel->reason.empty() ? "Cancelled." : cancel->reason);
+  } else if (const auto* set_map = std::get_if<SetMapCommand>(&command)) {
+    if (!set_map->grid) return;
+    NavMap map;
+    map.grid = *set_map->grid;
+    map.version = set_map->version;
+    if (map_) map.destinations = map_->destinations;
+    SetMap(std::move(map));
+  } else if (const auto* zones = std::get_if<SetZonesCommand>(&command)) {
+    global_.SetZones(zones->zones);
+    local_.SetZones(zones->zones);
+    ++zones_version_;
+  }
+}
+
+std::optional<nav::Pose2> NavStage::PoseAt(nav::Time stamp) const {
+  if (pose_history_.empty()) return std::nullopt;
+  const auto& newest = pose_history_.back();
+  if (stamp >= newest.stamp) {
+    if (nav::ToSeconds(stamp - newest.stamp) > kPoseExtrapolateS) return std::nullopt;
+    return newest.value;
+  }
+  for (std::size_t i = pose_history_.size() - 1; i > 0; --i) {
+    const auto& a = pose_history_[i - 1];
+    const auto& b = pose_history_[i];
+    if (stamp < a.stamp) continue;
+    const double span = nav::ToSeconds(b.stamp - a.stamp);
+    const double f = span > 0 ? nav::ToSeconds(stamp - a.stamp) / span : 1.0;
+    const nav::Pose2 delta = nav::Pose2::Between(a.value, b.value);
+    return a.value * nav::Pose2(f * delta.x(), f * delta.y(), f * delta.yaw());
+  }
+  return std::nullopt;  // older than the history: too old to place
+}
+
+void NavStage::FeedPerception(const RuntimeState& state) {
+  if (state.perception && state.perception != last_perception_) {
+    last_perception_ = state.perception;
+    const nav::perception::PerceptionFrame& frame = *state.perception;
+    if (const auto pose = PoseAt(frame.stamp)) {
+      nav::costmap::ObstacleObservation obs;
+      obs.stamp = frame.stamp;
+      obs.origin = pose->translation();
+      obs.points.reserve(frame.obstacle_cells.size() + frame.dropoff_cells.size());
+      for (const auto& c : frame.obstacle_cells) obs.points.push_back(*pose * c.cast<double>());
+      for (const auto& c : frame.dropoff_cells) obs.points.push_back(*pose * c.cast<double>());
+      obs.scan.angle_min = frame.scan.angle_min + pose->yaw();
+      obs.scan.angle_increment = frame.scan.angle_increment;
+      obs.scan.range_max = frame.scan.range_max;
+      obs.scan.ranges = frame.scan.ranges;
+      local_.AddObservation(obs);
+      global_.AddObservation(std::move(obs));
+    }
+  }
+  if (state.memory_cells && state.memory_cells != last_memory_ && state.map_T_odom) {
+    last_memory_ = state.memory_cells;
+    nav::costmap::ProjectedObstacles projected;
+    projected.stamp = state.memory_stamp;
+    projected.cells.reserve(state.memory_cells->centres.size());
+    for (const auto& c : state.memory_cells->centres) {
+      projected.cells.push_back(state.map_T_odom->value * c.cast<double>());
+    }
+    local_.SetProjectedObstacles(projected);
+    global_.SetProjectedObstacles(std::move(projected));
+  }
+}
+
+void NavStage::Step(const TickContext& tick, RuntimeState& state) {
+  std::optional<nav::Pose2> pose;
+  if (state.map_T_base && state.map_T_odom) {
+    pose = state.map_T_base->value;
+    if (pose_history_.empty() || state.map_T_base->stamp > pose_history_.back().stamp) {
+      pose_history_.push_back(*state.map_T_base);
+    }
+    while (nav::ToSeconds(pose_history_.back().stamp - pose_history_.front().stamp) >
+           kPoseHistoryS) {
+      pose_history_.pop_front();
+    }
+  }
+  FeedPerception(state);
+  if (pose) {
+    local_.Update(*pose);
+    if (map_ && (tick.map_update || global_version_ == 0)) {
+      if (!global_.Update(*pose).empty() || global_version_ == 0) {
+        ++global_version_;
+        global_snapshot_ = std::make_shared<const nav::costmap::Costmap>(global_.costmap());
+      }
+    }
+  }
+
+  // The navigator's request: zero unless a mission is driving.
+  nav::executive::NavigatorInput in;
+  in.now = tick.now;
+  in.map_T_base = pose;
+  if (state.odometry) in.velocity = state.odometry->value.velocity;
+  in.estop_latched = state.estop_latched;
+  in.map_version = (map_ ? map_->version : 0) * 1000003 + zones_version_;
+  follower_->pose_stamp =
+      state.map_T_base ? std::optional<nav::Time>(state.map_T_base->stamp) : std::nullopt;
+  const nav::Twist request = navigator_.Step(in);
+
+  // The safety gate, always.
+  nav::executive::SafetyInput gate;
+  gate.command = request;
+  gate.now = tick.now;
+  gate.estop_latched = state.estop_latched;
+  if (state.perception) gate.camera_stamp = state.perception->stamp;
+  if (state.odometry) gate.odometry_stamp = state.odometry->stamp;
+  if (state.map_T_odom) gate.localization_stamp = state.map_T_odom->stamp;
+  gate.velocity = in.velocity;
+  if (pose) {
+    gate.map_T_base = *pose;
+    gate.local_costmap = &local_.costmap();
+    gate.zone_speed_limit = local_.SpeedLimitAt(pose->translation());
+  }
+  gate.footprint = footprint_;
+  const nav::executive::SafetyVerdict verdict = nav::executive::Gate(gate, options_.safety);
+  if (!(verdict.command == request)) follower_->RecordSent(verdict.command);
+  state.cmd_vel = nav::MakeStamped(tick.now, verdict.command);
+  state.nav.gate_reason = std::string(verdict.code());
+  state.nav.gate_message = verdict.message;
+  Publish(tick, state);
+}
+
+void NavStage::Publish(const TickContext& tick, RuntimeState& state) {
+  for (auto& e : navigator_.TakeEvents()) {
+    LOG_INFO("nav") << nav::executive::ToString(e.state) << " (" << e.code << "): " << e.message;
+    events_.push_back(std::move(e));
+    ++events_total_;
+  }
+  while (events_.size() > kMaxEvents) events_.pop_front();
+  NavStatus& s = state.nav;
+  s.mission = navigator_.state();
+  s.goal = navigator_.current_goal();
+  s.waypoints_left = navigator_.waypoints_left();
+  s.failure = navigator_.failure();
+  if (!s.path || *s.path != navigator_.path()) {
+    s.path = std::make_shared<const std::vector<nav::Pose2>>(navigator_.path());
+  }
+  s.control_status = std::string(nav::planning::ControlStatusCode(follower_->last.status));
+  s.control_ms = follower_->control_ms;
+  s.plan_ms = planner_->plan_ms;
+  s.plans = planner_->plans;
+  s.costmaps_current = local_.IsCurrent(tick.now) && (!map_ || global_.IsCurrent(tick.now));
+  s.events.assign(events_.begin(), events_.end());
+  s.events_total = events_total_;
+  s.local_costmap = std::make_shared<const nav::costmap::Costmap>(local_.costmap());
+  s.global_costmap = global_snapshot_;
+}
+
+}  // namespace autochair::server
