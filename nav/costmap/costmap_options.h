@@ -20,13 +20,30 @@ struct StaticLayerOptions {
 struct ObstacleLayerOptions {
   double obstacle_max_range = 4.5;  // obstacles farther from the sensor are not marked, m
   double raytrace_max_range = 5.0;  // rays clear no farther than this, m
-  bool mark_scan_hits = true;       // finite scan ranges mark their end cell too
+  bool mark_scan_hits = false;      // finite scan ranges mark their end cell too (the points do)
   double max_age_s = 0.5;           // older data makes the layer stale, s (0: never stale)
+  // A mark no observation has renewed for this long is forgotten, s (0: kept until a ray
+  // clears it). People leave no trail of old marks behind them; what the chair passes out of
+  // the camera's view stays in the voxel layer's 3D memory.
+  double mark_persistence_s = 2.5;
+  // A cell becomes an obstacle when this many frames, each within confirm_window_s of the
+  // last, saw something in it: mixed depths at a door jamb's edge wander from frame to frame
+  // and never confirm, real things stay put (a person moves a cell or two per frame). 1 marks
+  // at the first sight.
+  int confirm_observations = 2;
+  double confirm_window_s = 0.5;
 
   template <class V>
   void VisitFields(V& v) {
     v.Field("obstacle_max_range", obstacle_max_range, "farthest obstacle marked, m",
             Range{0.1, 20});
+    v.Field("confirm_observations", confirm_observations,
+            "frames that must see a cell before it is an obstacle", Range{1, 5});
+    v.Field("confirm_window_s", confirm_window_s, "longest gap between confirming frames, s",
+            Range{0.05, 5});
+    v.Field("mark_persistence_s", mark_persistence_s,
+            "marks not renewed for this long are forgotten, s (0 = kept until cleared)",
+            Range{0, 600});
     v.Field("raytrace_max_range", raytrace_max_range, "farthest free space cleared, m",
             Range{0.1, 20});
     v.Field("mark_scan_hits", mark_scan_hits, "finite scan ranges mark an obstacle");

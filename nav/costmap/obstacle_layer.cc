@@ -12,8 +12,32 @@ void ObstacleLayer::AddObservation(ObstacleObservation observation) {
 }
 
 void ObstacleLayer::UpdateBounds(const Pose2&, Bounds& bounds) {
-  for (const ObstacleObservation& o : pending_) Apply(o, bounds);
+  std::optional<Time> newest;
+  for (const ObstacleObservation& o : pending_) {
+    Apply(o, bounds);
+    newest = o.stamp;
+  }
   pending_.clear();
+  if (newest) Forget(*newest, bounds);
+}
+
+void ObstacleLayer::Forget(Time now, Bounds& bounds) {
+  // Without persistence the records only serve confirmation: keep them that long.
+  const bool forget = options_.mark_persistence_s > 0;
+  const Time cutoff =
+      now - FromSeconds(forget ? options_.mark_persistence_s : options_.confirm_window_s);
+  while (!marks_.empty() && marks_.front().stamp < cutoff) {
+    const MarkRecord old = marks_.front();
+    marks_.pop_front();
+    const auto it = newest_mark_.find(old.key);
+    if (it == newest_mark_.end() || it->second.newest > old.stamp) continue;  // seen since
+    newest_mark_.erase(it);
+    if (!forget) continue;
+    if (const std::optional<CellIndex> c = grid_.WorldToCell(old.point)) {
+      if (grid_.at(*c) == kLethalCost) grid_.at(*c) = kNoInformation;
+      bounds.Expand(old.point);
+    }
+  }
 }
 
 void ObstacleLayer::Apply(const ObstacleObservation& o, Bounds& bounds) {
@@ -33,13 +57,13 @@ void ObstacleLayer::Apply(const ObstacleObservation& o, Bounds& bounds) {
     const Eigen::Vector2d end = o.origin + (hit_within ? static_cast<double>(r) : reach) * dir;
     ClearRay(o.origin, end, !hit_within);
     bounds.Expand(end);
-    if (hit && options_.mark_scan_hits && r <= options_.obstacle_max_range) Mark(end);
+    if (hit && options_.mark_scan_hits && r <= options_.obstacle_max_range) Mark(end, o.stamp);
   }
   const double max_sq = options_.obstacle_max_range * options_.obstacle_max_range;
   for (const Eigen::Vector2d& p : o.points) {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
     if ((p - o.origin).squaredNorm() > max_sq) continue;
-    Mark(p);
+    Mark(p, o.stamp);
     bounds.Expand(p);
   }
 }
@@ -65,8 +89,28 @@ void ObstacleLayer::ClearRay(const Eigen::Vector2d& from, const Eigen::Vector2d&
   });
 }
 
-void ObstacleLayer::Mark(const Eigen::Vector2d& p) {
-  if (const std::optional<CellIndex> c = grid_.WorldToCell(p)) grid_.at(*c) = kLethalCost;
+void ObstacleLayer::Mark(const Eigen::Vector2d& p, Time stamp) {
+  const std::optional<CellIndex> c = grid_.WorldToCell(p);
+  if (!c) return;
+  if (options_.mark_persistence_s <= 0 && options_.confirm_observations <= 1) {
+    grid_.at(*c) = kLethalCost;
+    return;
+  }
+  // The cell keyed by its centre's integer coordinates from the map origin (32 bits each):
+  // stable while the rolling grid moves by whole cells.
+  const Eigen::Vector2d centre = grid_.CellCenter(*c);
+  const double r = grid_.resolution();
+  const std::int64_t kx = static_cast<std::int64_t>(std::floor(centre.x() / r));
+  const std::int64_t ky = static_cast<std::int64_t>(std::floor(centre.y() / r));
+  const std::int64_t key = (kx << 32) ^ (ky & 0xffffffff);
+  CellSightings& seen = newest_mark_[key];
+  if (seen.frames > 0 && seen.newest == stamp) return;  // this frame already counted it
+  const bool recent =
+      seen.frames > 0 && ToSeconds(stamp - seen.newest) <= options_.confirm_window_s;
+  seen.frames = recent ? seen.frames + 1 : 1;
+  seen.newest = stamp;
+  if (seen.frames >= options_.confirm_observations) grid_.at(*c) = kLethalCost;
+  marks_.push_back({stamp, key, centre});
 }
 
 }  // namespace autochair::nav::costmap

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <deque>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "nav/costmap/costmap_options.h"
@@ -29,10 +31,25 @@ class ObstacleLayer : public SensorGridLayer {
   void Apply(const ObstacleObservation& observation, Bounds& bounds);
   // Clears the cells from `from` to `to`, the last one only when `include_end`.
   void ClearRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, bool include_end);
-  void Mark(const Eigen::Vector2d& p);
+  void Mark(const Eigen::Vector2d& p, Time stamp);
+  // Forgets marks older than the persistence (see ObstacleLayerOptions).
+  void Forget(Time now, Bounds& bounds);
 
   ObstacleLayerOptions options_;
   std::vector<ObstacleObservation> pending_;
+  // Marks in the order they were made, and each marked cell's newest mark, by map cell (a key
+  // independent of the rolling grid's origin).
+  struct MarkRecord {
+    Time stamp;
+    std::int64_t key;
+    Eigen::Vector2d point;
+  };
+  std::deque<MarkRecord> marks_;
+  struct CellSightings {
+    Time newest{};
+    int frames = 0;  // consecutive frames (within the confirm window) that saw it
+  };
+  std::unordered_map<std::int64_t, CellSightings> newest_mark_;
 };
 
 }  // namespace autochair::nav::costmap

@@ -105,7 +105,8 @@ bool Navigator::Replan(const Pose2& pose, Time now) {
     return false;
   }
   if (state_ != MissionState::kWaiting) {
-    StartWaiting(now, "path_blocked", "The way is blocked, waiting for it to clear.");
+    StartWaiting(now, "path_blocked",
+                 "The way is blocked (" + outcome.status.message() + "), waiting for it to clear.");
   }
   return false;
 }

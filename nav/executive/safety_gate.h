@@ -27,7 +27,7 @@ struct SafetyGateOptions {
   double braking_decel = 0.6;  // deceleration assumed when braking, m/s^2
   double angular_braking_decel = 1.5;    // yaw deceleration assumed when braking, rad/s^2
   double footprint_padding = 0.03;       // margin around the chair's rectangle, m
-  double near_obstacle_distance = 0.5;   // closer than this to an obstacle is "near", m
+  double near_obstacle_distance = 0.2;   // closer than this to an obstacle is "near", m
   double near_obstacle_speed = 0.3;      // speed cap when near an obstacle, m/s
   double near_obstacle_turn_rate = 0.6;  // yaw rate cap when near an obstacle, rad/s
   double max_speed = 1.6;                // never command faster than this, m/s

@@ -4,6 +4,7 @@
 #include "nav/executive/navigator.h"
 #include "nav/executive/safety_gate.h"
 #include "nav/planning/global_planner_options.h"
+#include "nav/planning/lane_keeping.h"
 #include "nav/planning/local_controller.h"
 #include "server/runtime/localization_options.h"
 
@@ -12,7 +13,15 @@ namespace autochair::server {
 // The navigation stack's settings: one section per module.
 struct NavOptions {
   nav::costmap::CostmapOptions costmap;
-  nav::planning::GlobalPlannerOptions planner;
+  // Bounded by expansions rather than wall time, so lockstep runs repeat exactly; at 1 Hz
+  // replanning 400k expansions (a few hundred ms at worst) is affordable.
+  nav::planning::GlobalPlannerOptions planner = [] {
+    nav::planning::GlobalPlannerOptions o;
+    o.timeout_ms = 0;
+    o.max_expansions = 400000;
+    return o;
+  }();
+  nav::planning::LaneOptions lane;
   nav::planning::LocalControllerOptions controller;
   nav::executive::NavigatorOptions navigator;
   nav::executive::SafetyGateOptions safety;  // limits only: the gate itself is always on
@@ -27,6 +36,7 @@ struct NavOptions {
             "world whose ground-truth map the stack navigates on (empty = the simulated one)");
     v.Section("costmap", costmap, "global and local costmaps and their layers");
     v.Section("planner", planner, "the global planner");
+    v.Section("lane", lane, "keeping to one side of wide corridors");
     v.Section("controller", controller, "the local controller");
     v.Section("navigator", navigator, "missions, waiting and recoveries");
     v.Section("safety", safety, "the safety gate's limits (the gate cannot be turned off)");

@@ -144,6 +144,9 @@ nav::Result<BenchReport> RunNavSuite(const BenchContext& ctx) {
                      {"miss_m", miss},
                      {"mission", std::string(nav::executive::ToString(state.nav.mission))},
                      {"reason", state.nav.failure.code()}});
+    // A contact stops the simulated chair for good (its drive reports the fault), as a real
+    // collision would need someone to come: the run ends there.
+    if (static_cast<int>(sim.contacts().size()) > contacts_before) break;
   }
   BenchReport report;
   report.cases = cases;

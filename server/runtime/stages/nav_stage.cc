@@ -12,6 +12,12 @@ namespace {
 constexpr std::size_t kMaxEvents = 32;     // kept for the UI
 constexpr double kPoseHistoryS = 2.0;      // map poses kept to place older frames, s
 constexpr double kPoseExtrapolateS = 0.2;  // a frame this much newer than the pose still fits, s
+// Obstacle points this close to a wall of the map are that wall, seen with depth noise, mixed
+// depths at its edges and a little pose error: the map already holds it, and a second, noisier
+// copy would narrow doors. The planner's costmap attributes more to the map than the local one
+// the controller and the safety gate drive on.
+constexpr double kSameAsMapLocalM = 0.15;
+constexpr double kSameAsMapGlobalM = 0.22;
 
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -23,8 +29,12 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 class NavStage::Planner final : public nav::executive::PlannerPort {
  public:
   Planner(const nav::planning::GlobalPlannerOptions& options,
-          const nav::costmap::Footprint& footprint, const nav::costmap::CostmapStack& global)
-      : planner_(options, footprint, global.inflation()), global_(global) {}
+          const nav::planning::LaneOptions& lane, const nav::costmap::Footprint& footprint,
+          const nav::costmap::CostmapStack& global)
+      : planner_(options, footprint, global.inflation()),
+        lane_(lane),
+        footprint_(footprint),
+        global_(global) {}
 
   nav::executive::PlanOutcome Plan(const nav::Pose2& start, const nav::Pose2& goal) override {
     if (!has_map) {
@@ -34,6 +44,10 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
     }
     const auto t0 = std::chrono::steady_clock::now();
     nav::planning::PlanResult result = planner_.Plan(global_.costmap(), start, goal);
+    if (result.ok()) {
+      result.path.poses = nav::planning::KeepToSide(result.path.poses, global_.costmap(),
+                                                    footprint_, global_.inflation(), lane_);
+    }
     plan_ms = MsSince(t0);
     ++plans;
     return {result.status, std::move(result.path.poses), false};
@@ -45,6 +59,8 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
 
  private:
   nav::planning::GlobalPlanner planner_;
+  nav::planning::LaneOptions lane_;
+  nav::costmap::Footprint footprint_;
   const nav::costmap::CostmapStack& global_;
 };
 
@@ -97,7 +113,7 @@ NavStage::NavStage(const NavOptions& options, const nav::ChairModel& chair,
       footprint_(nav::costmap::Footprint::FromChair(chair)),
       global_(nav::costmap::CostmapStack::Global(options.costmap, footprint_)),
       local_(nav::costmap::CostmapStack::Local(options.costmap, footprint_)),
-      planner_(std::make_unique<Planner>(options.planner, footprint_, global_)),
+      planner_(std::make_unique<Planner>(options.planner, options.lane, footprint_, global_)),
       follower_(std::make_unique<Follower>(options.controller, footprint_, local_)),
       navigator_(options.navigator, *planner_, *follower_) {
   if (map) SetMap(std::move(*map));
@@ -106,6 +122,8 @@ NavStage::NavStage(const NavOptions& options, const nav::ChairModel& chair,
 NavStage::~NavStage() = default;
 
 void NavStage::SetMap(NavMap map) {
+  map_field_ = nav::costmap::ComputeDistanceField(nav::costmap::CostmapFromGrid(map.grid),
+                                                  2 * kSameAsMapGlobalM);
   global_.SetMap(map.grid, map.version);
   local_.SetMap(map.grid, map.version);
   planner_->has_map = true;
@@ -155,6 +173,10 @@ void NavStage::OnCommand(const Command& command, RuntimeState& state) {
   }
 }
 
+double NavStage::MapDistance(const Eigen::Vector2d& p) const {
+  return map_ ? map_field_.DistanceAt(p, 1e9) : 1e9;
+}
+
 std::optional<nav::Pose2> NavStage::PoseAt(nav::Time stamp) const {
   if (pose_history_.empty()) return std::nullopt;
   const auto& newest = pose_history_.back();
@@ -179,30 +201,40 @@ void NavStage::FeedPerception(const RuntimeState& state) {
     last_perception_ = state.perception;
     const nav::perception::PerceptionFrame& frame = *state.perception;
     if (const auto pose = PoseAt(frame.stamp)) {
-      nav::costmap::ObstacleObservation obs;
-      obs.stamp = frame.stamp;
-      obs.origin = pose->translation();
-      obs.points.reserve(frame.obstacle_cells.size() + frame.dropoff_cells.size());
-      for (const auto& c : frame.obstacle_cells) obs.points.push_back(*pose * c.cast<double>());
-      for (const auto& c : frame.dropoff_cells) obs.points.push_back(*pose * c.cast<double>());
-      obs.scan.angle_min = frame.scan.angle_min + pose->yaw();
-      obs.scan.angle_increment = frame.scan.angle_increment;
-      obs.scan.range_max = frame.scan.range_max;
-      obs.scan.ranges = frame.scan.ranges;
-      local_.AddObservation(obs);
-      global_.AddObservation(std::move(obs));
+      nav::costmap::ObstacleObservation local;
+      local.stamp = frame.stamp;
+      local.origin = pose->translation();
+      local.scan.angle_min = frame.scan.angle_min + pose->yaw();
+      local.scan.angle_increment = frame.scan.angle_increment;
+      local.scan.range_max = frame.scan.range_max;
+      local.scan.ranges = frame.scan.ranges;
+      nav::costmap::ObstacleObservation global = local;
+      for (const auto& c : frame.obstacle_cells) {
+        const Eigen::Vector2d p = *pose * c.cast<double>();
+        const double to_map = MapDistance(p);
+        if (to_map >= kSameAsMapLocalM) local.points.push_back(p);
+        if (to_map >= kSameAsMapGlobalM) global.points.push_back(p);
+      }
+      for (const auto& c : frame.dropoff_cells) {
+        local.points.push_back(*pose * c.cast<double>());
+        global.points.push_back(local.points.back());
+      }
+      local_.AddObservation(std::move(local));
+      global_.AddObservation(std::move(global));
     }
   }
   if (state.memory_cells && state.memory_cells != last_memory_ && state.map_T_odom) {
     last_memory_ = state.memory_cells;
-    nav::costmap::ProjectedObstacles projected;
-    projected.stamp = state.memory_stamp;
-    projected.cells.reserve(state.memory_cells->centres.size());
+    nav::costmap::ProjectedObstacles local, global;
+    local.stamp = global.stamp = state.memory_stamp;
     for (const auto& c : state.memory_cells->centres) {
-      projected.cells.push_back(state.map_T_odom->value * c.cast<double>());
+      const Eigen::Vector2d p = state.map_T_odom->value * c.cast<double>();
+      const double to_map = MapDistance(p);
+      if (to_map >= kSameAsMapLocalM) local.cells.push_back(p);
+      if (to_map >= kSameAsMapGlobalM) global.cells.push_back(p);
     }
-    local_.SetProjectedObstacles(projected);
-    global_.SetProjectedObstacles(std::move(projected));
+    local_.SetProjectedObstacles(std::move(local));
+    global_.SetProjectedObstacles(std::move(global));
   }
 }
 

@@ -9,6 +9,7 @@
 #include "nav/core/chair_model.h"
 #include "nav/core/grid.h"
 #include "nav/costmap/costmap_stack.h"
+#include "nav/costmap/inflation.h"
 #include "nav/executive/navigator.h"
 #include "nav/planning/global_planner.h"
 #include "nav/planning/local_controller.h"
@@ -50,12 +51,15 @@ class NavStage final : public Stage {
 
   void FeedPerception(const RuntimeState& state);
   std::optional<nav::Pose2> PoseAt(nav::Time stamp) const;
+  // Distance from p to the map's nearest obstacle, m (large without a map or far away).
+  double MapDistance(const Eigen::Vector2d& p) const;
   void Publish(const TickContext& tick, RuntimeState& state);
 
   NavOptions options_;
   nav::ChairModel chair_;
   nav::costmap::Footprint footprint_;
   std::optional<NavMap> map_;
+  nav::costmap::DistanceField map_field_;  // distances to the map's obstacles (bounded)
   nav::costmap::CostmapStack global_;
   nav::costmap::CostmapStack local_;
   std::unique_ptr<Planner> planner_;

@@ -18,13 +18,17 @@ namespace {
 using test::AsciiGrid;
 using test::ToAscii;
 
-// A 4 m x 4 m master at 5 cm with the lower-left corner at (-2, -2), holding one obstacle layer.
+// A 4 m x 4 m master at 5 cm with the lower-left corner at (-2, -2), holding one obstacle layer
+// that marks at the first sight (confirmation has its own tests).
 struct ObstacleFixture {
   LayeredCostmap layered{kNoInformation};
   ObstacleLayer* layer = nullptr;
-  ObstacleFixture() {
+  explicit ObstacleFixture(int confirm = 1) {
     layered.Resize({-2, -2}, 0.05, 80, 80);
-    layer = &layered.AddLayer(std::make_unique<ObstacleLayer>());
+    ObstacleLayerOptions options;
+    options.confirm_observations = confirm;
+    options.mark_scan_hits = true;
+    layer = &layered.AddLayer(std::make_unique<ObstacleLayer>(options));
   }
   Cost At(double x, double y) const {
     return layered.costmap().at(*layered.costmap().WorldToCell({x, y}));
@@ -115,6 +119,7 @@ TEST(ObstacleLayerTest, HitCellIsNotClearedByItsOwnRay) {
 TEST(ObstacleLayerTest, MarkingStopsAtTheMaximumRange) {
   ObstacleLayerOptions options;
   options.obstacle_max_range = 1.0;
+  options.confirm_observations = 1;
   LayeredCostmap layered;
   layered.Resize({-2, -2}, 0.05, 80, 80);
   ObstacleLayer& layer = layered.AddLayer(std::make_unique<ObstacleLayer>(options));
@@ -122,6 +127,53 @@ TEST(ObstacleLayerTest, MarkingStopsAtTheMaximumRange) {
   layered.UpdateMap(Pose2());
   EXPECT_EQ(layer.grid().at(*layer.grid().WorldToCell({0.9, 0.0})), kLethalCost);
   EXPECT_EQ(layer.grid().at(*layer.grid().WorldToCell({1.5, 0.0})), kNoInformation);
+}
+
+TEST(ObstacleLayerTest, MarksNotRenewedAreForgottenAfterThePersistence) {
+  ObstacleFixture f;  // default persistence 2.5 s
+  f.layer->AddObservation(Frame(1.0, {{1.0, 0.0}, {0.0, 1.0}}));
+  f.layered.UpdateMap(Pose2());
+  ASSERT_EQ(f.At(1.0, 0.0), kLethalCost);
+  // (0, 1) is seen again at 3 s, (1, 0) never: at 4 s only the renewed mark remains.
+  f.layer->AddObservation(Frame(3.0, {{0.0, 1.0}}));
+  f.layer->AddObservation(Frame(4.0, {}));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(1.0, 0.0), kNoInformation);
+  EXPECT_EQ(f.At(0.0, 1.0), kLethalCost);
+  f.layer->AddObservation(Frame(5.6, {}));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(0.0, 1.0), kNoInformation);
+}
+
+TEST(ObstacleLayerTest, ACellIsAnObstacleOnceTwoFramesInARowSawIt) {
+  ObstacleFixture f(/*confirm=*/2);
+  f.layer->AddObservation(Frame(1.0, {{1.0, 0.0}, {0.0, 1.0}}));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_NE(f.At(1.0, 0.0), kLethalCost);  // one sighting: maybe a flying pixel
+  // The next frame sees (1, 0) again, not (0, 1); a frame 1 s later sees (0, 1): too late to
+  // confirm the first sighting.
+  f.layer->AddObservation(Frame(1.1, {{1.0, 0.0}}));
+  f.layer->AddObservation(Frame(2.1, {{0.0, 1.0}}));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(1.0, 0.0), kLethalCost);
+  EXPECT_NE(f.At(0.0, 1.0), kLethalCost);
+  // The same point twice in one frame counts once.
+  f.layer->AddObservation(Frame(2.2, {{-1.0, 0.0}, {-1.0, 0.0}}));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_NE(f.At(-1.0, 0.0), kLethalCost);
+}
+
+TEST(ObstacleLayerTest, ZeroPersistenceKeepsMarksUntilCleared) {
+  ObstacleLayerOptions options;
+  options.mark_persistence_s = 0;
+  options.confirm_observations = 1;
+  LayeredCostmap layered;
+  layered.Resize({-2, -2}, 0.05, 80, 80);
+  ObstacleLayer& layer = layered.AddLayer(std::make_unique<ObstacleLayer>(options));
+  layer.AddObservation(Frame(1.0, {{1.0, 0.0}}));
+  layer.AddObservation(Frame(100.0, {}));
+  layered.UpdateMap(Pose2());
+  EXPECT_EQ(layer.grid().at(*layer.grid().WorldToCell({1.0, 0.0})), kLethalCost);
 }
 
 TEST(ObstacleLayerTest, StaleObservationsMakeTheCostmapNotCurrent) {

@@ -247,11 +247,14 @@ TEST_F(SafetyGateTest, SlowZoneCapsSpeedAndKeepsTheArc) {
 }
 
 TEST_F(SafetyGateTest, NearAnObstacleSpeedAndTurnRateAreCapped) {
-  WallLeft(map_, 0.3);
+  WallLeft(map_, 0.15);  // inside the default 0.2 m
   SafetyVerdict v = Check(Input(1.0, 0.0));
   EXPECT_EQ(v.code(), "limited_near_obstacle");
   EXPECT_DOUBLE_EQ(v.command.linear, options_.near_obstacle_speed);
-  EXPECT_NEAR(v.clearance_m, 0.3, 0.03);
+  EXPECT_NEAR(v.clearance_m, 0.15, 0.03);
+  // Turning on the spot with a wall 0.18 m ahead: the corners' circle stays clear of it.
+  map_ = FreeMap();
+  WallAcross(map_, 0.18);
   v = Check(Input(0.0, -1.2));
   EXPECT_EQ(v.code(), "limited_near_obstacle");
   EXPECT_DOUBLE_EQ(v.command.angular, -options_.near_obstacle_turn_rate);

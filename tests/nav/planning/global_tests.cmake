@@ -7,6 +7,7 @@ target_link_libraries(planning_test_support PUBLIC nav_costmap)
 
 autochair_gtest(nav_planning_global_tests unit
   ${CMAKE_CURRENT_LIST_DIR}/global_planner_test.cc
+  ${CMAKE_CURRENT_LIST_DIR}/lane_keeping_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/path_smoothing_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/planner_statistics_test.cc
 )

@@ -32,6 +32,7 @@ class NavScenario {
   explicit NavScenario(const std::string& world, Config config = {})
       : cfg_(std::move(config)), runtime_(cfg_.runtime, clock_), runner_(runtime_, clock_) {
     cfg_.sim.world = world;
+    cfg_.sim.camera.render_rgb = false;  // the stack reads depth only: half the render time
     auto d = BuildStack(cfg_, runtime_, clock_.Now());
     EXPECT_TRUE(d.ok()) << d.status().ToString();
     if (d.ok()) devices_ = *d;

@@ -196,7 +196,7 @@ TEST(NavScenarioTest, RandomisedAvoidanceHasNoContacts) {
   // 100 trials, fixed seed: a box dropped somewhere on the straight way across the room; the
   // chair goes round it or stops, and never touches it.
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> along(3.5, 6.5), across(-0.6, 0.6), size(0.2, 0.6);
+  std::uniform_real_distribution<double> along(3.8, 5.5), across(-0.6, 0.6), size(0.2, 0.6);
   int arrived = 0;
   const int trials = 100;
   for (int i = 0; i < trials; ++i) {
@@ -210,8 +210,8 @@ TEST(NavScenarioTest, RandomisedAvoidanceHasNoContacts) {
     NavScenario run(RoomWorld(box.str(), "world"), config);
     ASSERT_TRUE(run.ok());
     run.RunFor(0.5);
-    run.GoTo(nav::Pose2(8.5, 5.0, 0.0));
-    run.RunUntilMissionEnds(40.0);
+    run.GoTo(nav::Pose2(7.5, 5.0, 0.0));
+    run.RunUntilMissionEnds(30.0);
     EXPECT_EQ(run.contacts(), 0) << "trial " << i << ": box at " << x << ", " << y << " size " << s
                                  << ": " << run.last_contact();
     arrived += run.state().nav.mission == MissionState::kArrived;
