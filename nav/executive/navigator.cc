@@ -1,5 +1,6 @@
 #include "nav/executive/navigator.h"
 
+#include <limits>
 #include <utility>
 
 namespace autochair::nav::executive {
@@ -14,6 +15,8 @@ bool IsPermanent(const PlanOutcome& outcome) {
 }
 
 double Seconds(Time from, Time to) { return ToSeconds(to - from); }
+
+constexpr double kProgressM = 0.25;  // the remaining path this much shorter is progress, m
 
 }  // namespace
 
@@ -57,6 +60,7 @@ Status Navigator::Start(std::vector<NavGoal> waypoints, Time now) {
   path_.clear();
   follower_.Reset();
   lost_since_.reset();
+  ResetProgress(now);
   const NavGoal& last = goals_.back();
   Transition(MissionState::kPlanning, now, "goal_accepted",
              last.name.empty() ? "Going to the chosen point" : "Going to " + last.name);
@@ -98,6 +102,14 @@ bool Navigator::Replan(const Pose2& pose, Time now) {
   if (outcome.status.ok()) {
     path_ = outcome.path;
     follower_.SetPath(path_);
+    double remaining = 0.0;
+    for (std::size_t i = 1; i < path_.size(); ++i) {
+      remaining += (path_[i].translation() - path_[i - 1].translation()).norm();
+    }
+    if (remaining < best_remaining_m_ - kProgressM) {
+      best_remaining_m_ = remaining;
+      progress_time_ = now;
+    }
     return true;
   }
   if (IsPermanent(outcome)) {
@@ -109,6 +121,11 @@ bool Navigator::Replan(const Pose2& pose, Time now) {
                  "The way is blocked (" + outcome.status.message() + "), waiting for it to clear.");
   }
   return false;
+}
+
+void Navigator::ResetProgress(Time now) {
+  best_remaining_m_ = std::numeric_limits<double>::infinity();
+  progress_time_ = now;
 }
 
 void Navigator::StartWaiting(Time now, const std::string& code, const std::string& message) {
@@ -140,6 +157,7 @@ void Navigator::NextGoal(Time now) {
     return;
   }
   recoveries_ = 0;
+  ResetProgress(now);
   Transition(MissionState::kPlanning, now, "waypoint_reached",
              reached.name.empty() ? "Waypoint reached." : "Passed " + reached.name + ".");
 }
@@ -176,6 +194,14 @@ Twist Navigator::Step(const NavigatorInput& input) {
   last_pose_ = pose;
   last_step_ = input.now;
 
+  // However the time went (waiting, creeping, flapping between blocked and clear), a mission
+  // that stops getting closer recovers, and after max_recoveries fails.
+  if ((state_ == MissionState::kDriving || state_ == MissionState::kWaiting) &&
+      Seconds(progress_time_, input.now) > options_.stall_timeout_s) {
+    progress_time_ = input.now;
+    StartRecoveryOrFail(input.now);
+    return {};
+  }
   switch (state_) {
     case MissionState::kPlanning:
       if (!Replan(pose, input.now)) return {};

@@ -76,6 +76,9 @@ struct NavigatorOptions {
   double backup_timeout_s = 4.0;        // a back-up that makes no progress ends after this, s
   double localization_timeout_s = 2.0;  // lost this long: the mission fails, s
   double replan_jump_m = 0.25;          // a localization correction this large replans at once, m
+  // No progress for this long (the remaining path never 0.25 m shorter), however the time
+  // was spent (waiting, creeping, flapping between blocked and clear): recover or give up, s.
+  double stall_timeout_s = 20.0;
 
   template <class V>
   void VisitFields(V& v) {
@@ -93,6 +96,8 @@ struct NavigatorOptions {
             "time without localization before the mission fails, s", Range{0.1, 30});
     v.Field("replan_jump_m", replan_jump_m,
             "localization correction that triggers an immediate replan, m", Range{0.01, 10});
+    v.Field("stall_timeout_s", stall_timeout_s,
+            "time without progress before recovering or giving up, s", Range{1, 600});
   }
 };
 
@@ -150,6 +155,7 @@ class Navigator {
   void StartWaiting(Time now, const std::string& code, const std::string& message);
   void StartRecoveryOrFail(Time now);
   void NextGoal(Time now);
+  void ResetProgress(Time now);
 
   NavigatorOptions options_;
   PlannerPort& planner_;
@@ -170,6 +176,9 @@ class Navigator {
   Time last_step_{};
   std::uint64_t map_version_ = 0;
   Status last_plan_status_;
+  // Progress: the shortest remaining path length seen for this goal, and when it was seen.
+  double best_remaining_m_ = 0.0;
+  Time progress_time_{};
 };
 
 }  // namespace autochair::nav::executive

@@ -24,8 +24,12 @@ class ScriptedFollower final : public FollowerPort {
  public:
   void SetPath(const std::vector<Pose2>& path) override { path_size = path.size(); }
   FollowOutcome Follow(const Pose2&, const Twist&, Time) override {
-    return {status == FollowStatus::kFollowing ? Twist{0.5, 0.0} : Twist{}, status};
+    if (flap)
+      status = status == FollowStatus::kBlocked ? FollowStatus::kFollowing : FollowStatus::kBlocked;
+    return {status == FollowStatus::kFollowing ? Twist{speed, 0.0} : Twist{}, status};
   }
+  bool flap = false;   // alternate between following and blocked on every call
+  double speed = 0.5;  // m/s while following
   void Reset() override { ++resets; }
   FollowStatus status = FollowStatus::kFollowing;
   std::size_t path_size = 0;
@@ -122,6 +126,18 @@ TEST_F(NavigatorTest, BlockedForGoodRecoversABoundedNumberOfTimesThenFails) {
   const auto codes = EventCodes();
   EXPECT_EQ(codes.back(), "blocked");
   EXPECT_EQ(std::count(codes.begin(), codes.end(), "backing_up"), o.max_recoveries);
+}
+
+TEST_F(NavigatorTest, FlappingBetweenBlockedAndClearWithoutProgressStillEnds) {
+  ASSERT_TRUE(nav_.Start({{Pose2(10, 0, 0), ""}}, now_).ok());
+  follower_.flap = true;
+  follower_.speed = 0.0;  // "following" but going nowhere
+  int ticks = 0;
+  for (; ticks < 3000 && IsActive(nav_.state()); ++ticks) Tick();
+  EXPECT_EQ(nav_.state(), MissionState::kFailed);
+  EXPECT_EQ(nav_.failure().code(), "blocked");
+  const NavigatorOptions o;
+  EXPECT_LT(ticks, 10 * (o.max_recoveries + 1) * (o.stall_timeout_s + o.backup_timeout_s + 2));
 }
 
 TEST_F(NavigatorTest, ABlockageThatClearsIsDrivenOn) {
