@@ -3,6 +3,7 @@
 // simulator's truth, not by what the stack believes.
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "hw/sim/world_map.h"
@@ -59,6 +60,7 @@ nav::Result<BenchReport> RunNavSuite(const BenchContext& ctx) {
   auto goals_opt = ctx.GetNumber("goals", 20, 1, 10000);
   if (!goals_opt.ok()) return goals_opt.status();
   const int goal_count = static_cast<int>(*goals_opt);
+  const bool trace = ctx.Get("trace", "no") == "yes";
   server::Config config = ctx.config;
   config.sim.world = ctx.Get("world", config.sim.world);
   config.sim.seed = static_cast<int>(ctx.seed);
@@ -121,6 +123,16 @@ nav::Result<BenchReport> RunNavSuite(const BenchContext& ctx) {
         }
       }
       moving = v > 0.2 ? true : (v < 0.05 ? false : moving);
+      if (trace && st.tick % 10 == 0) {
+        std::cerr << "goal " << g + 1 << " t=" << nav::ToSeconds(st.now) << " truth "
+                  << sim.true_pose() << " v=" << sim.true_speed() << " "
+                  << nav::executive::ToString(n.mission) << " ctl=" << n.control_status
+                  << " gate=" << n.gate_reason
+                  << (n.events.empty()
+                          ? ""
+                          : " last event: " + n.events.back().code + " " + n.events.back().message)
+                  << "\n";
+      }
       // Done once the mission has said something and is no longer running.
       return n.events_total > events_before && !nav::executive::IsActive(n.mission);
     };
@@ -170,7 +182,8 @@ SuiteInfo NavSuite() {
   return {"nav",
           "the whole stack in lockstep simulation: random reachable goals, people walking",
           {{"world", "bundled world name or world file (default: the config's, office)"},
-           {"goals", "goals to drive to, one after another (default 20)"}},
+           {"goals", "goals to drive to, one after another (default 20)"},
+           {"trace", "yes: print the chair's state once a simulated second (default no)"}},
           RunNavSuite};
 }
 
