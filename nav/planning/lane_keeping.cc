@@ -43,9 +43,10 @@ std::vector<Pose2> KeepToSide(const std::vector<Pose2>& path, const costmap::Cos
       }
     }
   }
-  // Fade in and out: the least room within half a transition (so the shift is gone before a
-  // tight spot), then the mean over a transition. The mean of minima never exceeds the room at
-  // its centre, so every shifted pose stays admissible.
+  // Fade in and out: the least room within a transition (so the shift is gone a transition
+  // before a tight spot such as a doorway, where the chair must arrive centred and straight),
+  // then the mean over a transition. The mean of minima never exceeds the room at its centre,
+  // so every shifted pose stays admissible.
   const auto window = [&](std::size_t i, double half) {
     std::size_t lo = i, hi = i;
     while (lo > 0 && s[i] - s[lo - 1] <= half) --lo;
@@ -55,7 +56,7 @@ std::vector<Pose2> KeepToSide(const std::vector<Pose2>& path, const costmap::Cos
   const double half = options.transition_m / 2;
   std::vector<double> least(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto [lo, hi] = window(i, half);
+    const auto [lo, hi] = window(i, options.transition_m);
     least[i] = *std::min_element(room.begin() + lo, room.begin() + hi + 1);
   }
   std::vector<Pose2> out(path);

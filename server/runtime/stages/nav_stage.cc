@@ -44,16 +44,21 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
     }
     const auto t0 = std::chrono::steady_clock::now();
     nav::planning::PlanResult result = planner_.Plan(global_.costmap(), start, goal);
+    // A goal the map leaves free but something seen there covers (a person, a trolley) is
+    // waited for; a goal in the map's walls is not.
+    const bool live_only = result.status.code() == nav::planning::kGoalOccupied && static_map &&
+                           !nav::costmap::FootprintInCollision(*static_map, goal, footprint_);
     if (result.ok()) {
       result.path.poses = nav::planning::KeepToSide(result.path.poses, global_.costmap(),
                                                     footprint_, global_.inflation(), lane_);
     }
     plan_ms = MsSince(t0);
     ++plans;
-    return {result.status, std::move(result.path.poses), false};
+    return {result.status, std::move(result.path.poses), live_only};
   }
 
   bool has_map = false;
+  const nav::costmap::Costmap* static_map = nullptr;  // the map alone, inflated
   double plan_ms = 0.0;
   std::int64_t plans = 0;
 
@@ -126,7 +131,10 @@ void NavStage::SetMap(NavMap map) {
                                                   2 * kSameAsMapGlobalM);
   global_.SetMap(map.grid, map.version);
   local_.SetMap(map.grid, map.version);
+  static_inflated_ = nav::costmap::Inflated(nav::costmap::CostmapFromGrid(map.grid), footprint_,
+                                            options_.costmap.inflation);
   planner_->has_map = true;
+  planner_->static_map = &static_inflated_;
   map_ = std::move(map);
   global_version_ = 0;  // forces a global update on the next tick
 }

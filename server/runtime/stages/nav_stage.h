@@ -60,6 +60,7 @@ class NavStage final : public Stage {
   nav::costmap::Footprint footprint_;
   std::optional<NavMap> map_;
   nav::costmap::DistanceField map_field_;  // distances to the map's obstacles (bounded)
+  nav::costmap::Costmap static_inflated_;  // the map alone, inflated: is a goal in its walls?
   nav::costmap::CostmapStack global_;
   nav::costmap::CostmapStack local_;
   std::unique_ptr<Planner> planner_;
