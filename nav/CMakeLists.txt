@@ -4,7 +4,7 @@ add_library(nav_core STATIC
   core/camera_model.cc
   core/chair_model.cc
   core/clock.cc
-  core/grid.cc
+  core/grid_geometry.cc
   core/log.cc
   core/pose2.cc
 )

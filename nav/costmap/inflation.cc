@@ -160,21 +160,16 @@ Cost InflationProfile::CostAtDistance(double d) const {
 double DistanceField::Distance(CellIndex c) const {
   const std::int32_t d2 = SquaredCells(c);
   if (d2 == kFar) return std::numeric_limits<double>::infinity();
-  return std::sqrt(static_cast<double>(d2)) * resolution_;
+  return std::sqrt(static_cast<double>(d2)) * resolution();
 }
 
 double DistanceField::DistanceAt(const Eigen::Vector2d& p, double outside) const {
-  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return outside;
-  const Eigen::Vector2d rel = (p - origin_) / resolution_;
-  const CellIndex c{static_cast<int>(std::floor(rel.x())), static_cast<int>(std::floor(rel.y()))};
-  return Contains(c) ? Distance(c) : outside;
+  const std::optional<CellIndex> c = WorldToCell(p);  // nullopt off the map and for NaN
+  return c ? Distance(*c) : outside;
 }
 
 void ComputeDistanceField(const Costmap& map, DistanceField& out, double max_distance) {
-  out.origin_ = map.origin();
-  out.resolution_ = map.resolution();
-  out.width_ = map.width();
-  out.height_ = map.height();
+  static_cast<GridGeometry&>(out) = map;
   const int w = map.width(), h = map.height();
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.d2_.resize(n);

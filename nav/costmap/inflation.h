@@ -92,23 +92,15 @@ class InflationProfile {
 
 // Exact Euclidean distances from every cell centre to the nearest lethal cell centre of a
 // costmap (Felzenszwalb & Huttenlocher's linear-time transform), kept as squared cell counts.
-class DistanceField {
+class DistanceField : public GridGeometry {
  public:
   // Squared distance of cells with no lethal cell anywhere on the map.
   static constexpr std::int32_t kFar = INT32_MAX;
 
   DistanceField() = default;
 
-  const Eigen::Vector2d& origin() const { return origin_; }
-  double resolution() const { return resolution_; }
-  int width() const { return width_; }
-  int height() const { return height_; }
-  bool Contains(CellIndex c) const { return c.x >= 0 && c.y >= 0 && c.x < width_ && c.y < height_; }
-
   // Squared distance in cells (kFar without any lethal cell).
-  std::int32_t SquaredCells(CellIndex c) const {
-    return d2_[static_cast<std::size_t>(c.y) * width_ + c.x];
-  }
+  std::int32_t SquaredCells(CellIndex c) const { return d2_[Index(c)]; }
   // Distance to the nearest lethal cell centre, m (+inf without any lethal cell).
   double Distance(CellIndex c) const;
   // Distance at the cell holding a map-frame point; `outside` off the map.
@@ -118,10 +110,6 @@ class DistanceField {
 
  private:
   friend void ComputeDistanceField(const Costmap& map, DistanceField& out, double max_distance);
-  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
-  double resolution_ = 0.05;
-  int width_ = 0;
-  int height_ = 0;
   std::vector<std::int32_t> d2_;
 };
 
