@@ -24,9 +24,11 @@ autochair_gtest(nav_core_tests unit
   nav/core/clock_test.cc
   nav/core/grid_test.cc
   nav/core/log_test.cc
+  nav/core/option_ranges_test.cc
   nav/core/pose2_test.cc
   nav/core/stamped_test.cc
   nav/core/status_test.cc
+  nav/core/twist_motion_test.cc
 )
 target_link_libraries(nav_core_tests PRIVATE nav_core)
 

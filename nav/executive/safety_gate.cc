@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "nav/planning/local_motion.h"
-#include "nav/planning/local_option_ranges.h"
+#include "nav/core/option_ranges.h"
+#include "nav/core/twist_motion.h"
 
 namespace autochair::nav::executive {
 namespace {
@@ -99,7 +99,7 @@ double FasterSameWay(double commanded, double measured) {
 }  // namespace
 
 Status SafetyGateOptions::Validate() const {
-  if (Status s = planning::CheckOptionRanges(*this); !s.ok()) return s;
+  if (Status s = CheckOptionRanges(*this); !s.ok()) return s;
   if (near_obstacle_speed > max_speed) {
     return Status::Error("invalid_config", "near_obstacle_speed exceeds max_speed");
   }
@@ -251,7 +251,7 @@ SafetyVerdict Gate(const SafetyInput& in, const SafetyGateOptions& options) {
   const double near2 = std::pow(circumscribed + threshold, 2);
   bool hit = false;
   for (int k = 1; k <= steps && !hit; ++k) {
-    const Pose2 pose = in.map_T_base * planning::IntegrateTwist(cmd, duration * k / steps);
+    const Pose2 pose = in.map_T_base * IntegrateTwist(cmd, duration * k / steps);
     const Pose2 inverse = pose.inverse();
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if ((cells[i] - pose.translation()).squaredNorm() > near2) continue;

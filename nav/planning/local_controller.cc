@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "nav/core/angle.h"
-#include "nav/planning/local_motion.h"
-#include "nav/planning/local_option_ranges.h"
+#include "nav/core/option_ranges.h"
+#include "nav/core/twist_motion.h"
 
 namespace autochair::nav::planning {
 namespace {

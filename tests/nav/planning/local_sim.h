@@ -7,10 +7,10 @@
 
 #include "nav/core/pose2.h"
 #include "nav/core/twist.h"
+#include "nav/core/twist_motion.h"
 #include "nav/costmap/costmap.h"
 #include "nav/costmap/footprint.h"
 #include "nav/planning/local_controller.h"
-#include "nav/planning/local_motion.h"
 
 namespace autochair::nav::planning::testing {
 

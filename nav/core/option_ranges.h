@@ -7,7 +7,7 @@
 #include "nav/core/options.h"
 #include "nav/core/status.h"
 
-namespace autochair::nav::planning {
+namespace autochair::nav {
 
 // Checks every number an options struct declares in VisitFields against its Range, so that
 // options built in code (not parsed from JSON, where the reader checks ranges) are refused too.
@@ -48,4 +48,4 @@ Status CheckOptionRanges(Options options) {  // by value: VisitFields takes non-
   return checker.status();
 }
 
-}  // namespace autochair::nav::planning
+}  // namespace autochair::nav

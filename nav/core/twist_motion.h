@@ -5,7 +5,7 @@
 #include "nav/core/pose2.h"
 #include "nav/core/twist.h"
 
-namespace autochair::nav::planning {
+namespace autochair::nav {
 
 // Where the base is after `t` seconds at a constant twist, in the frame it started in: an arc
 // of radius v / w, or a straight line when w is (nearly) zero.
@@ -16,4 +16,4 @@ inline Pose2 IntegrateTwist(const Twist& twist, double t) {
   return Pose2(radius * std::sin(turn), radius * (1.0 - std::cos(turn)), turn);
 }
 
-}  // namespace autochair::nav::planning
+}  // namespace autochair::nav
