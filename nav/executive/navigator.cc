@@ -1,5 +1,7 @@
 #include "nav/executive/navigator.h"
 
+#include "nav/planning/path.h"
+
 #include <limits>
 #include <utility>
 
@@ -102,10 +104,7 @@ bool Navigator::Replan(const Pose2& pose, Time now) {
   if (outcome.status.ok()) {
     path_ = outcome.path;
     follower_.SetPath(path_);
-    double remaining = 0.0;
-    for (std::size_t i = 1; i < path_.size(); ++i) {
-      remaining += (path_[i].translation() - path_[i - 1].translation()).norm();
-    }
+    const double remaining = planning::PolylineLength(path_);
     if (remaining < best_remaining_m_ - kProgressM) {
       best_remaining_m_ = remaining;
       progress_time_ = now;

@@ -127,12 +127,11 @@ NavStage::NavStage(const NavOptions& options, const nav::ChairModel& chair,
 NavStage::~NavStage() = default;
 
 void NavStage::SetMap(NavMap map) {
-  map_field_ = nav::costmap::ComputeDistanceField(nav::costmap::CostmapFromGrid(map.grid),
-                                                  2 * kSameAsMapGlobalM);
+  const nav::costmap::Costmap walls = nav::costmap::CostmapFromGrid(map.grid);
+  map_field_ = nav::costmap::ComputeDistanceField(walls, 2 * kSameAsMapGlobalM);
   global_.SetMap(map.grid, map.version);
   local_.SetMap(map.grid, map.version);
-  static_inflated_ = nav::costmap::Inflated(nav::costmap::CostmapFromGrid(map.grid), footprint_,
-                                            options_.costmap.inflation);
+  static_inflated_ = nav::costmap::Inflated(walls, footprint_, options_.costmap.inflation);
   planner_->has_map = true;
   planner_->static_map = &static_inflated_;
   map_ = std::move(map);

@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "nav/core/camera_model.h"
 #include "nav/core/chair_model.h"
 #include "nav/core/grid.h"
 #include "nav/costmap/costmap_stack.h"

@@ -13,20 +13,9 @@ using testing::InflatedAscii;
 
 // A 2.4 m wide corridor, 10 m long (0.2 m per character), walls above and below.
 std::vector<std::string> Corridor() {
-  return {std::string(52, '#'),
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          "#" + std::string(50, ' ') + "#",
-          std::string(52, '#')};
+  std::vector<std::string> rows(14, "#" + std::string(50, ' ') + "#");
+  rows.front() = rows.back() = std::string(52, '#');
+  return rows;
 }
 
 // Poses every 5 cm along y = y0 from x0 to x1, heading +x (or -x when x1 < x0).
