@@ -30,6 +30,12 @@ Material MaterialOf(const RawHit& h, Material floor_material) {
   return h.primitive != nullptr ? h.primitive->material : floor_material;
 }
 
+// Do two hits lie on one surface (primitive and face, or the same floor part)?
+bool SameSurface(const RawHit& a, const RawHit& b) {
+  return a.valid == b.valid && a.primitive == b.primitive && a.face == b.face && a.part == b.part &&
+         a.hole == b.hole;
+}
+
 // The moving cylinders as primitives, numbered after the static ones (FrameShader keys on it).
 std::vector<Primitive> ToPrimitives(const std::vector<SolidCylinder>& cylinders, int first_index) {
   std::vector<Primitive> out;
@@ -294,106 +300,139 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
   FrameShader shader(caster_, moving);        // the opaque surfaces
   TextureCache textures;                      // the opaque surfaces behind glass
   TextureCache glass_textures;                // of the panes in front of them
-  // One row's opaque hits to shade (the scanline path shades from its row_hits).
-  std::vector<RawHit> colour_hits(raster ? 0 : static_cast<std::size_t>(width));
-  // The scanline path: one row's rays and first hits, and the candidates that may cover it.
-  std::vector<PixelRay> row_rays(raster ? static_cast<std::size_t>(width) : 0);
-  std::vector<RawHit> row_hits(raster ? static_cast<std::size_t>(width) : 0);
+  // One row's rays and first hits, the candidates that may cover it (scanline path), and its
+  // colours as floats (converted to bytes once per row).
+  std::vector<PixelRay> row_rays(static_cast<std::size_t>(width));
+  std::vector<RawHit> row_hits(static_cast<std::size_t>(width));
+  std::vector<float> row_rgb(rgb ? 3 * static_cast<std::size_t>(width) : 0);
   std::vector<std::uint32_t> active;
+  // Per column, x' times the camera's x axis in the world: a pixel's ray is its row's ray plus
+  // this (the products of row + x' axis_x, computed once per frame instead of once per row).
+  std::vector<double> columns(3 * static_cast<std::size_t>(width));
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int u = 0; u < width; ++u) columns[axis * width + u] = ray_x_[u] * axis_x(axis);
+  }
+  const double* const column[3] = {columns.data(), columns.data() + width,
+                                   columns.data() + 2 * width};
+  const Color background = BackgroundColor();
+
+  // A glass pixel: the depth stops at the first pane that reflects (5%), the colour shows what
+  // lies behind all of them, tinted by each. Rare, so it keeps a path of its own.
+  auto glass_pixel = [&](int u, int v, float* s_row, float* r_row) {
+    const std::size_t i = static_cast<std::size_t>(v) * width + u;
+    const PixelRay& ray = row_rays[u];
+    RawHit hit = row_hits[u];
+    RawHit depth_hit = hit;
+    int n_panes = 0;
+    bool depth_found = false;
+    while (hit.valid && MaterialOf(hit, floor_material) == Material::kGlass &&
+           n_panes < kMaxGlassLayers) {
+      if (!depth_found) {
+        const std::uint32_t stream = static_cast<std::uint32_t>(PixelStream::kGlass) + n_panes;
+        if (!effects || !GlassPassesThrough(rng.Bits(static_cast<std::uint32_t>(i), stream))) {
+          depth_hit = hit;
+          depth_found = true;
+          if (!rgb) break;
+        }
+      }
+      panes[n_panes++] = hit;
+      hit = caster.Cast(ray, hit.t, bins.TileBegin(u, v), bins.TileEnd(u, v));
+    }
+    if (!depth_found) depth_hit = hit;
+    if (depth_hit.valid && depth_hit.t <= depth_limit) {
+      s_row[u] = static_cast<float>(depth_hit.t);
+      double z = depth_hit.t;
+      const Material m = MaterialOf(depth_hit, floor_material);
+      if (effects && (m == Material::kMetal || m == Material::kBlack)) {
+        const double norm = ray.d.norm();  // range = t |d|
+        const MaterialReturn r = MaterialEffect(
+            m, z * norm, rng.Bits(static_cast<std::uint32_t>(i), PixelStream::kMaterial));
+        z = r.returned ? z + r.extra_range_m / norm : 0.0;
+      }
+      r_row[u] = static_cast<float>(z);
+    }
+    if (rgb) {
+      Color color =
+          hit.valid ? ShadeOpaque(caster_.Describe(hit, o, ray.d), ray.d, textures) : background;
+      for (int p = n_panes - 1; p >= 0; --p) {
+        color = ThroughGlass(caster_.Describe(panes[p], o, ray.d), ray.d, color, glass_textures);
+      }
+      float* out_rgb = row_rgb.data() + 3 * static_cast<std::size_t>(u);
+      out_rgb[0] = color.r;
+      out_rgb[1] = color.g;
+      out_rgb[2] = color.b;
+    }
+  };
+
   for (int v = 0; v < height; ++v) {
     const Eigen::Vector3d row = R.col(2) + ray_y_[v] * R.col(1);
     float* s_row = depth_rows.StartSensed(v);
     float* r_row = depth_rows.StartReturned(v);
+    MakeRowRays(row, column, width, row_rays.data());
     if (raster) {
-      for (int u = 0; u < width; ++u) row_rays[u] = MakePixelRay(row + ray_x_[u] * axis_x);
       active.clear();
       for (std::uint32_t c = 0; c < bins.size(); ++c) {
         if (bins.RowFirst(c) <= v && v <= bins.RowLast(c)) active.push_back(c);
       }
       caster.CastRow(v, active, row_rays.data(), row_hits.data(), width);
-    }
-    for (int u = 0; u < width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * width + u;
-      PixelRay cast_ray;
-      RawHit hit;
-      if (raster) {
-        hit = row_hits[u];  // which also serves as the row's colour input
-      } else {
-        cast_ray = MakePixelRay(row + ray_x_[u] * axis_x);
-        hit = caster.Cast(cast_ray, 0.0, bins.TileBegin(u, v), bins.TileEnd(u, v));
-        colour_hits[u].valid = false;
+    } else {
+      for (int u = 0; u < width; ++u) {
+        row_hits[u] = caster.Cast(row_rays[u], 0.0, bins.TileBegin(u, v), bins.TileEnd(u, v));
       }
-      const PixelRay& ray = raster ? row_rays[u] : cast_ray;
-      if (!hit.valid) {
-        if (rgb) StoreRgb(BackgroundColor(), &out.frame.rgb[3 * i]);
+    }
+    const std::size_t row_start = static_cast<std::size_t>(v) * width;
+    HitClass* labels = out.labels.data() + row_start;
+    float* true_depth = out.true_depth_m.data() + row_start;
+    // The row in runs of pixels that hit one surface: class, material and shading are the
+    // run's, only depths and random draws are per pixel.
+    for (int u = 0; u < width;) {
+      const RawHit& first = row_hits[u];
+      int end = u + 1;
+      while (end < width && SameSurface(row_hits[end], first)) ++end;
+      if (!first.valid) {
+        if (rgb) {
+          for (int p = u; p < end; ++p) {
+            row_rgb[3 * p] = background.r;
+            row_rgb[3 * p + 1] = background.g;
+            row_rgb[3 * p + 2] = background.b;
+          }
+        }
+        u = end;
         continue;
       }
-      if (hit.t <= k.max_range) {
-        out.labels[i] = ClassOf(hit);
-        out.true_depth_m[i] = static_cast<float>(hit.t);
-      }
-
-      // Through glass: the depth stops at the first pane that reflects (5%), the colour shows
-      // what lies behind all of them, tinted by each. Rare, so the panes live only here.
-      RawHit depth_hit = hit;
-      int n_panes = 0;
-      if (MaterialOf(hit, floor_material) == Material::kGlass) {
-        bool depth_found = false;
-        while (hit.valid && MaterialOf(hit, floor_material) == Material::kGlass &&
-               n_panes < kMaxGlassLayers) {
-          if (!depth_found) {
-            const std::uint32_t stream = static_cast<std::uint32_t>(PixelStream::kGlass) + n_panes;
-            if (!effects || !GlassPassesThrough(rng.Bits(static_cast<std::uint32_t>(i), stream))) {
-              depth_hit = hit;
-              depth_found = true;
-              if (!rgb) break;
-            }
-          }
-          panes[n_panes++] = hit;
-          hit = caster.Cast(ray, hit.t, bins.TileBegin(u, v), bins.TileEnd(u, v));
+      const HitClass hit_class = ClassOf(first);
+      const Material m = MaterialOf(first, floor_material);
+      // The first hit is the ground truth, glass or not.
+      for (int p = u; p < end; ++p) {
+        const auto t = static_cast<float>(row_hits[p].t);
+        if (row_hits[p].t <= k.max_range) {
+          labels[p] = hit_class;
+          true_depth[p] = t;
         }
-        if (!depth_found) depth_hit = hit;
       }
-
-      if (depth_hit.valid && depth_hit.t <= depth_limit) {
-        s_row[u] = static_cast<float>(depth_hit.t);
-        double z = depth_hit.t;
-        const Material m = MaterialOf(depth_hit, floor_material);
-        if (effects && (m == Material::kMetal || m == Material::kBlack)) {
-          const double norm = ray.d.norm();  // range = t |d|
+      if (m == Material::kGlass) {
+        for (int p = u; p < end; ++p) glass_pixel(p, v, s_row, r_row);
+        u = end;
+        continue;
+      }
+      for (int p = u; p < end; ++p) {
+        if (row_hits[p].t <= depth_limit) s_row[p] = r_row[p] = static_cast<float>(row_hits[p].t);
+      }
+      if (effects && (m == Material::kMetal || m == Material::kBlack)) {
+        for (int p = u; p < end; ++p) {
+          if (!(row_hits[p].t <= depth_limit)) continue;
+          const double z = row_hits[p].t;
+          const double norm = row_rays[p].d.norm();  // range = t |d|
           const MaterialReturn r = MaterialEffect(
-              m, z * norm, rng.Bits(static_cast<std::uint32_t>(i), PixelStream::kMaterial));
-          z = r.returned ? z + r.extra_range_m / norm : 0.0;
-        }
-        r_row[u] = static_cast<float>(z);
-      }
-
-      if (rgb) {
-        if (n_panes == 0) {
-          if (!raster) colour_hits[u] = hit;  // shaded below, with the rest of the row
-        } else {
-          if (raster) row_hits[u].valid = false;  // shaded here
-          Color color = hit.valid ? ShadeOpaque(caster_.Describe(hit, o, ray.d), ray.d, textures)
-                                  : BackgroundColor();
-          for (int p = n_panes - 1; p >= 0; --p) {
-            color =
-                ThroughGlass(caster_.Describe(panes[p], o, ray.d), ray.d, color, glass_textures);
-          }
-          StoreRgb(color, &out.frame.rgb[3 * i]);
+              m, z * norm,
+              rng.Bits(static_cast<std::uint32_t>(row_start + p), PixelStream::kMaterial));
+          r_row[p] = static_cast<float>(r.returned ? z + r.extra_range_m / norm : 0.0);
         }
       }
+      if (rgb) shader.ShadeRun(&row_hits[u], &row_rays[u], end - u, o, &row_rgb[3 * u]);
+      u = end;
     }
-    // Colour in a loop of its own: short iterations overlap better than the geometry's.
-    if (rgb) {
-      std::uint8_t* rgb_row = out.frame.rgb.data() + 3 * static_cast<std::size_t>(v) * width;
-      const RawHit* hits = raster ? row_hits.data() : colour_hits.data();
-      for (int u = 0; u < width; ++u) {
-        const RawHit& hit = hits[u];
-        if (!hit.valid) continue;
-        const Eigen::Vector3d d = row + ray_x_[u] * axis_x;
-        StoreRgb(shader.Shade(hit, o, d), rgb_row + 3 * u);
-      }
-    }
+    if (rgb) StoreRgbRow(row_rgb.data(), width, out.frame.rgb.data() + 3 * row_start);
     if (v > 0) depth_rows.Finish(v - 1);
   }
   depth_rows.Finish(height - 1);

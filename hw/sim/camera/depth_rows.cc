@@ -66,11 +66,21 @@ void DepthRows::Finish(int v) {
   std::uint16_t* depth_row = depth_mm_ + static_cast<std::size_t>(v) * width;
   const auto min_jump = static_cast<float>(model_.flying.min_jump_m);
   if (model_.flying_pixels) EdgeJumps(s_row, s_up, s_down, jump_.data(), width);
-  for (int u = 0; u < width; ++u) {
+  const auto first_pixel = static_cast<std::uint32_t>(static_cast<std::size_t>(v) * width);
+  // Locals, so the loop keeps them in registers rather than reloading them around the stores.
+  const double min_range = model_.min_range;
+  const double max_range = model_.max_range;
+  const bool flying = model_.flying_pixels;
+  const bool noise = model_.noise;
+  const float* const normal_table = normal_table_;
+  // The noise draw's counter, stepped along the row (PixelRandom::Spread).
+  std::uint64_t noise_spread =
+      PixelRandom::Spread(first_pixel, static_cast<std::uint32_t>(PixelStream::kNoise));
+  for (int u = 0; u < width; ++u, noise_spread += PixelRandom::kPixelSpreadStep) {
     double z = r_row[u];
     if (z <= 0) continue;
-    const auto pixel = static_cast<std::uint32_t>(static_cast<std::size_t>(v) * width + u);
-    if (model_.flying_pixels && jump_[u] >= min_jump) {
+    const auto pixel = first_pixel + static_cast<std::uint32_t>(u);
+    if (flying && jump_[u] >= min_jump) {
       // At an edge: the neighbour across the largest jump (the first of equals) mixes in.
       const double s = s_row[u];
       const float neighbours[4] = {s_row[u - 1], s_row[u + 1], s_up[u], s_down[u]};
@@ -84,11 +94,10 @@ void DepthRows::Finish(int v) {
       }
       z += FlyingPixelDepth(model_.flying, s, z_other, rng_.Bits(pixel, PixelStream::kFlying)) - s;
     }
-    if (model_.noise) {
-      z += AxialNoiseSigma(z) *
-           StandardNormalFromBits(rng_.Bits(pixel, PixelStream::kNoise), normal_table_);
+    if (noise) {
+      z += AxialNoiseSigma(z) * StandardNormalFromBits(rng_.FromSpread(noise_spread), normal_table);
     }
-    if (z < model_.min_range || z > model_.max_range) continue;
+    if (z < min_range || z > max_range) continue;
     depth_row[u] = static_cast<std::uint16_t>(z * 1000.0 + 0.5);
   }
 }

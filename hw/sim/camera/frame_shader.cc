@@ -87,4 +87,54 @@ Color FrameShader::ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o,
   return ShadeOpaque(caster_.Describe(hit, o, d), d, general_);
 }
 
+template <Material M>
+void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay* rays, int n,
+                               const Eigen::Vector3d& o, float* rgb) {
+  PatternCell cell;
+  float pattern = 1.0f;
+  bool have_cell = false;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& d = rays[i].d;
+    // Shade's arithmetic, term for term, so the colours are the same bytes.
+    const double t = hits[i].t;
+    const double x = o.x() + t * d.x();
+    const double y = o.y() + t * d.y();
+    const double z = o.z() + t * d.z();
+    if constexpr (kHasPattern<M>) {
+      const PatternCell here = texture_detail::CellAt<M>(f.ux * x + f.uy * y + f.u0,
+                                                         f.vx * x + f.vy * y + f.vz * z + f.v0);
+      if (!have_cell || !(here == cell)) {
+        cell = here;
+        pattern = texture_detail::CellPattern<M>(f.texture, cell);
+        have_cell = true;
+      }
+    }
+    Color c = Scaled(f.lit, pattern);
+    if constexpr (M == Material::kMetal) {
+      const float h = MetalHighlight(f.normal, d);
+      c = {c.r + h, c.g + h, c.b + h};
+    }
+    rgb[3 * i] = c.r;
+    rgb[3 * i + 1] = c.g;
+    rgb[3 * i + 2] = c.b;
+  }
+}
+
+void FrameShader::ShadeRun(const RawHit* hits, const PixelRay* rays, int n,
+                           const Eigen::Vector3d& o, float* rgb) {
+  const int index = FaceIndex(hits[0]);
+  if (index < 0) {  // curved or rare: pixel by pixel
+    for (int i = 0; i < n; ++i) {
+      const Color c = Shade(hits[i], o, rays[i].d);
+      rgb[3 * i] = c.r;
+      rgb[3 * i + 1] = c.g;
+      rgb[3 * i + 2] = c.b;
+    }
+    return;
+  }
+  const Face& f = faces_[index];
+  WithMaterial(f.texture.material,
+               [&]<Material M>() { ShadeFaceRun<M>(f, hits, rays, n, o, rgb); });
+}
+
 }  // namespace autochair::hw::sim

@@ -6,6 +6,7 @@
 
 #include "hw/sim/camera/ray_caster.h"
 #include "hw/sim/camera/surface_texture.h"
+#include "hw/sim/camera/view_bins.h"
 
 namespace autochair::hw::sim {
 
@@ -38,6 +39,13 @@ class FrameShader {
     return c;
   }
 
+  // The colours of n neighbouring hits on one surface (the primitive, face and floor part of
+  // hits[0]) along rays[0..n) from o, as 3 n floats r g b: Shade's colours, with the face
+  // looked up and the material's pattern chosen once per run, and each texture cell's value
+  // computed once while consecutive pixels stay in it.
+  void ShadeRun(const RawHit* hits, const PixelRay* rays, int n, const Eigen::Vector3d& o,
+                float* rgb);
+
  private:
   struct Face {
     double ux = 0, uy = 0, u0 = 0;          // u = ux x + uy y + u0
@@ -66,6 +74,9 @@ class FrameShader {
     return index != kUnknown ? index : BuildFace(hit, slot);
   }
   int BuildFace(const RawHit& hit, int slot);
+  template <Material M>
+  static void ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay* rays, int n,
+                           const Eigen::Vector3d& o, float* rgb);
   Color ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
   // RayCaster::Describe + ShadeOpaque for a cylinder side, with the texture kept per frame.
   Color ShadeCylinderSide(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);

@@ -30,9 +30,19 @@ class PixelRandom {
 
   // 64 random bits for one pixel and stream.
   std::uint64_t Bits(std::uint32_t pixel, std::uint32_t stream) const {
-    const std::uint64_t counter = (static_cast<std::uint64_t>(pixel) << 8) | (stream & 0xffu);
-    return Mix64(key_ ^ (counter * 0x9e3779b97f4a7c15ULL));
+    return FromSpread(Spread(pixel, stream));
   }
+
+  // Bits in two steps, for loops along a row: Bits(pixel + i, stream) ==
+  // FromSpread(Spread(pixel, stream) + i * kPixelSpreadStep) (all mod 2^64), which saves the
+  // counter's multiply per pixel.
+  static constexpr std::uint64_t kSpreadFactor = 0x9e3779b97f4a7c15ULL;
+  static constexpr std::uint64_t kPixelSpreadStep = kSpreadFactor << 8;
+  static std::uint64_t Spread(std::uint32_t pixel, std::uint32_t stream) {
+    const std::uint64_t counter = (static_cast<std::uint64_t>(pixel) << 8) | (stream & 0xffu);
+    return counter * kSpreadFactor;
+  }
+  std::uint64_t FromSpread(std::uint64_t spread) const { return Mix64(key_ ^ spread); }
   std::uint64_t Bits(std::uint32_t pixel, PixelStream stream) const {
     return Bits(pixel, static_cast<std::uint32_t>(stream));
   }

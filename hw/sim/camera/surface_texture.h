@@ -81,50 +81,102 @@ inline float CoarseCell(const SurfaceTexture& t, int ix, int iy) {
 
 }  // namespace texture_detail
 
-// The texture's brightness factor at surface coordinates (u, v), m: the unlit colour is
-// base * PatternFactor. Each pattern computes one fine cell index per axis and derives its
-// coarse cells by a shift (a power-of-two multiple), so a pixel costs one floor per axis and
-// mostly one hash.
-inline float PatternFactor(const SurfaceTexture& t, double u, double v) {
-  using texture_detail::CellValue;
-  using texture_detail::CoarseCell;
-  using texture_detail::FloorToInt;
-  switch (t.material) {
-    case Material::kPaint: {
-      // A fine speckle (4 cm) over soft blotches of a roller (8 x 4 = 32 cm).
-      const int ix = FloorToInt(u * 25.0);
-      const int iy = FloorToInt(v * 25.0);
-      return 0.86f + 0.18f * CoarseCell(t, ix >> 3, iy >> 3) + 0.08f * CellValue(t.keys[1], ix, iy);
-    }
-    case Material::kWood: {
-      // Boards 0.128 m wide and 1.024 m long (cells of 16 mm: 8 across, 64 along), staggered,
-      // each with its own tone, and grain lines 4 mm apart along them.
-      const int board_row = FloorToInt(v * 62.5) >> 3;
-      const int along = FloorToInt(u * 62.5) + 23 * board_row;  // staggers the joints
-      const float tone = 0.78f + 0.30f * CoarseCell(t, along >> 6, board_row);
-      return tone * (0.90f + 0.14f * CellValue(t.keys[1], along >> 6, FloorToInt(v * 250.0)));
-    }
-    case Material::kFabric: {
-      // A 1 cm weave over shading patches of 16 cm.
-      const int ix = FloorToInt(u * 100.0);
-      const int iy = FloorToInt(v * 100.0);
-      const float weave = ((ix + iy) & 1) != 0 ? 0.92f : 1.05f;
-      return weave * (0.84f + 0.22f * CoarseCell(t, ix >> 4, iy >> 4));
-    }
-    case Material::kMetal: {
-      // Brushed lines along u (3 mm) over panels of about half a metre.
-      const int line = FloorToInt(v * (1 / 0.003));
-      return 0.88f + 0.10f * CellValue(t.keys[1], 0, line) +
-             0.10f * CoarseCell(t, FloorToInt(u * 2.0), line >> 7);
-    }
-    case Material::kBlack:
-      // Patches of 8 cm.
-      return 0.75f + 0.5f * CoarseCell(t, FloorToInt(u * 12.5), FloorToInt(v * 12.5));
+// The integer cell coordinates a pattern's value depends on at one point: equal cells, equal
+// values, so a renderer may reuse the value while consecutive pixels stay in one cell.
+struct PatternCell {
+  int a = 0, b = 0, c = 0;
+  friend bool operator==(const PatternCell&, const PatternCell&) = default;
+};
+
+namespace texture_detail {
+
+// Material M's cell at surface coordinates (u, v), m, and its brightness factor there. Each
+// pattern computes one fine cell index per axis and derives its coarse cells by a shift (a
+// power-of-two multiple), so a pixel costs one floor per axis and mostly one hash.
+template <Material M>
+inline PatternCell CellAt(double u, double v) {
+  if constexpr (M == Material::kPaint || M == Material::kFabric) {
+    // Paint: a fine speckle (4 cm) over soft blotches of a roller (8 x 4 = 32 cm).
+    // Fabric: a 1 cm weave over shading patches of 16 cm.
+    constexpr double kScale = M == Material::kPaint ? 25.0 : 100.0;
+    return {FloorToInt(u * kScale), FloorToInt(v * kScale), 0};
+  } else if constexpr (M == Material::kWood) {
+    // Boards 0.128 m wide and 1.024 m long (cells of 16 mm: 8 across, 64 along), staggered,
+    // each with its own tone, and grain lines 4 mm apart along them.
+    const int board_row = FloorToInt(v * 62.5) >> 3;
+    const int along = FloorToInt(u * 62.5) + 23 * board_row;  // staggers the joints
+    return {along >> 6, board_row, FloorToInt(v * 250.0)};
+  } else if constexpr (M == Material::kMetal) {
+    // Brushed lines along u (3 mm) over panels of about half a metre.
+    return {FloorToInt(v * (1 / 0.003)), FloorToInt(u * 2.0), 0};
+  } else if constexpr (M == Material::kBlack) {
+    // Patches of 8 cm.
+    return {FloorToInt(u * 12.5), FloorToInt(v * 12.5), 0};
+  } else {
+    return {};
+  }
+}
+
+template <Material M>
+inline float CellPattern(const SurfaceTexture& t, const PatternCell& cell) {
+  if constexpr (M == Material::kPaint) {
+    return 0.86f + 0.18f * CoarseCell(t, cell.a >> 3, cell.b >> 3) +
+           0.08f * CellValue(t.keys[1], cell.a, cell.b);
+  } else if constexpr (M == Material::kWood) {
+    const float tone = 0.78f + 0.30f * CoarseCell(t, cell.a, cell.b);
+    return tone * (0.90f + 0.14f * CellValue(t.keys[1], cell.a, cell.c));
+  } else if constexpr (M == Material::kFabric) {
+    const float weave = ((cell.a + cell.b) & 1) != 0 ? 0.92f : 1.05f;
+    return weave * (0.84f + 0.22f * CoarseCell(t, cell.a >> 4, cell.b >> 4));
+  } else if constexpr (M == Material::kMetal) {
+    return 0.88f + 0.10f * CellValue(t.keys[1], 0, cell.a) +
+           0.10f * CoarseCell(t, cell.b, cell.a >> 7);
+  } else if constexpr (M == Material::kBlack) {
+    return 0.75f + 0.5f * CoarseCell(t, cell.a, cell.b);
+  } else {
+    return 1.0f;  // glass and plain: no features
+  }
+}
+
+}  // namespace texture_detail
+
+// Does material M have a pattern (glass and plain are one flat colour)?
+template <Material M>
+constexpr bool kHasPattern = M != Material::kGlass&& M != Material::kPlain;
+
+// Material M's brightness factor at surface coordinates (u, v), m.
+template <Material M>
+inline float MaterialPattern(const SurfaceTexture& t, double u, double v) {
+  return texture_detail::CellPattern<M>(t, texture_detail::CellAt<M>(u, v));
+}
+
+// Calls fn.template operator()<M>() with M = m: per-material code (a templated lambda) is
+// chosen once, not per pixel.
+template <class Fn>
+inline decltype(auto) WithMaterial(Material m, Fn&& fn) {
+  switch (m) {
+    case Material::kWood:
+      return fn.template operator()<Material::kWood>();
+    case Material::kFabric:
+      return fn.template operator()<Material::kFabric>();
+    case Material::kMetal:
+      return fn.template operator()<Material::kMetal>();
     case Material::kGlass:
+      return fn.template operator()<Material::kGlass>();
+    case Material::kBlack:
+      return fn.template operator()<Material::kBlack>();
     case Material::kPlain:
+      return fn.template operator()<Material::kPlain>();
+    case Material::kPaint:
       break;
   }
-  return 1.0f;
+  return fn.template operator()<Material::kPaint>();
+}
+
+// The texture's brightness factor at surface coordinates (u, v), m: the unlit colour is
+// base * PatternFactor.
+inline float PatternFactor(const SurfaceTexture& t, double u, double v) {
+  return WithMaterial(t.material, [&]<Material M>() { return MaterialPattern<M>(t, u, v); });
 }
 
 // Brightness from the face orientation: a fixed linear function of the normal, so that the
@@ -204,6 +256,29 @@ inline void StoreRgb(const Color& c, std::uint8_t* out) {
   out[0] = q(c.r);
   out[1] = q(c.g);
   out[2] = q(c.b);
+#endif
+}
+
+// StoreRgb for n colours given as 3 n floats (r g b, r g b, ...), with the same rounding and
+// clamping, 16 channels at a time.
+inline void StoreRgbRow(const float* in, int n, std::uint8_t* out) {
+  const int m = 3 * n;
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 16 <= m; i += 16) {
+    const __m128i a = _mm_cvtps_epi32(_mm_loadu_ps(in + i));
+    const __m128i b = _mm_cvtps_epi32(_mm_loadu_ps(in + i + 4));
+    const __m128i c = _mm_cvtps_epi32(_mm_loadu_ps(in + i + 8));
+    const __m128i d = _mm_cvtps_epi32(_mm_loadu_ps(in + i + 12));
+    const __m128i packed = _mm_packus_epi16(_mm_packs_epi32(a, b), _mm_packs_epi32(c, d));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), packed);
+  }
+  for (; i < m; ++i) {
+    const int k = _mm_cvtss_si32(_mm_set_ss(in[i]));  // INT_MIN for NaN, as the packs take it
+    out[i] = static_cast<std::uint8_t>(std::clamp(k, 0, 255));
+  }
+#else
+  for (; i < m; i += 3) StoreRgb({in[i], in[i + 1], in[i + 2]}, out + i);
 #endif
 }
 

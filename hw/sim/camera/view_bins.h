@@ -6,6 +6,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "hw/sim/camera/ray_caster.h"
 #include "hw/sim/camera/ray_geometry.h"
 #include "nav/core/camera_model.h"
@@ -78,6 +82,36 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
   const double iy = 1.0 / d.y();
   const double iz = 1.0 / d.z();
   return {d, {ix, iy, iz}, {ix < 0, iy < 0, iz < 0}};
+}
+
+// The rays of one image row: out[u] = MakePixelRay(row + (column[0][u], column[1][u],
+// column[2][u])), two pixels at a time where SSE2 is there (the same sums and quotients, so the
+// same bits).
+inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3], int n,
+                        PixelRay* out) {
+  int u = 0;
+#if defined(__SSE2__)
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d zero = _mm_setzero_pd();
+  for (; u + 2 <= n; u += 2) {
+    PixelRay& a = out[u];
+    PixelRay& b = out[u + 1];
+    for (int axis = 0; axis < 3; ++axis) {
+      const __m128d d = _mm_add_pd(_mm_set1_pd(row(axis)), _mm_loadu_pd(column[axis] + u));
+      const __m128d inv = _mm_div_pd(one, d);
+      const int negative = _mm_movemask_pd(_mm_cmplt_pd(inv, zero));
+      _mm_storel_pd(&a.d(axis), d);
+      _mm_storeh_pd(&b.d(axis), d);
+      _mm_storel_pd(&a.inv[axis], inv);
+      _mm_storeh_pd(&b.inv[axis], inv);
+      a.negative[axis] = negative & 1;
+      b.negative[axis] = negative >> 1;
+    }
+  }
+#endif
+  for (; u < n; ++u) {
+    out[u] = MakePixelRay(row + Eigen::Vector3d(column[0][u], column[1][u], column[2][u]));
+  }
 }
 
 // Entering hit of a candidate with t in (t_min, t_max); the face is the primitive's own

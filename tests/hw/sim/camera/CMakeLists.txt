@@ -1,6 +1,7 @@
 autochair_gtest(hw_camera_tests unit
   camera_timing_test.cc
   depth_camera_test.cc
+  frame_hash_test.cc
   frame_shader_test.cc
   pixel_random_test.cc
   ray_caster_test.cc
