@@ -16,6 +16,7 @@ add_subdirectory(hw)
 add_subdirectory(nav/perception)
 add_subdirectory(nav/costmap)
 add_subdirectory(nav/planning)
+add_subdirectory(nav/doors)
 add_subdirectory(nav/executive)
 
 autochair_gtest(nav_core_tests unit
