@@ -9,6 +9,8 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common filters features segmentation s
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(octomap REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)  # map_server map metadata (maps/)
+find_package(PNG REQUIRED)           # map images and stored map versions (maps/)
+find_package(OpenSSL REQUIRED)       # token hashing and random tokens (maps/accounts)
 find_package(PkgConfig REQUIRED)
 if(AUTOCHAIR_BUILD_TESTS)
   find_package(GTest REQUIRED)

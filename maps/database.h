@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ class Database {
                                                      const std::vector<Migration>& migrations);
 
   sqlite3* handle() const { return db_; }
+  // Held by the stores around each of their operations, so statements of one operation never
+  // interleave with another thread's on the shared connection.
+  std::mutex& mutex() const { return mutex_; }
   const std::string& path() const { return path_; }
   int schema_version() const;
 
@@ -41,6 +45,7 @@ class Database {
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  mutable std::mutex mutex_;
 };
 
 }  // namespace autochair::maps

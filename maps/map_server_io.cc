@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -164,9 +165,14 @@ Status WriteAtomically(const fs::path& path, const std::string& bytes) {
 Result<MapServerMetadata> ReadMapServerYaml(const std::string& yaml_path) {
   auto text = ReadWholeFile(yaml_path, "map YAML");
   if (!text.ok()) return text.status();
+  return ParseMapServerYaml(*text, yaml_path);
+}
+
+Result<MapServerMetadata> ParseMapServerYaml(const std::string& text,
+                                             const std::string& yaml_path) {
   YAML::Node doc;
   try {
-    doc = YAML::Load(*text);
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return Status::Error("bad_map_yaml", yaml_path + ": " + e.what());
   }
@@ -225,9 +231,7 @@ Result<GrayImage> DecodePgm(std::string_view bytes, const std::string& name) {
   auto bad = [&](const std::string& why) {
     return Status::Error("bad_map_image", name + ": " + why);
   };
-  if (bytes.size() >= 8 && bytes.substr(1, 3) == "PNG") {
-    return Status::Error("unsupported_map", name + ": PNG images are not supported, use PGM");
-  }
+  if (LooksLikePng(bytes)) return bad("a PNG image, not a PGM");
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2')) {
     return bad("not a PGM image (expected magic P5 or P2)");
   }
@@ -305,56 +309,122 @@ Result<nav::Grid> LoadMapServerMap(const std::string& yaml_path) {
                                   : fs::path(yaml_path).parent_path() / meta->image;
   auto bytes = ReadWholeFile(image_path.string(), "map image (field 'image' of " + yaml_path + ")");
   if (!bytes.ok()) return bytes.status();
-  auto image = DecodePgm(*bytes, image_path.string());
+  auto image = DecodeMapImage(*bytes, image_path.string());
   if (!image.ok()) return image.status();
+  return GridFromImage(*image, *meta);
+}
 
-  nav::Grid grid(meta->origin, meta->resolution, image->width, image->height);
+Result<GrayImage> DecodeMapImage(std::string_view bytes, const std::string& name) {
+  return LooksLikePng(bytes) ? DecodePng(bytes, name) : DecodePgm(bytes, name);
+}
+
+std::string EncodePgm(const GrayImage& image) {
+  std::string pgm = "P5\n# autochair map\n" + std::to_string(image.width) + " " +
+                    std::to_string(image.height) + "\n255\n";
+  pgm.append(image.pixels.begin(), image.pixels.end());
+  return pgm;
+}
+
+nav::Grid GridFromImage(const GrayImage& image, const MapServerMetadata& meta) {
+  nav::Grid grid(meta.origin, meta.resolution, image.width, image.height);
   std::int8_t lut[256];
-  for (int p = 0; p < 256; ++p) lut[p] = PixelToOccupancy(static_cast<std::uint8_t>(p), *meta);
-  for (int row = 0; row < image->height; ++row) {
-    const std::uint8_t* src = &image->pixels[static_cast<std::size_t>(row) * image->width];
-    const int y = image->height - 1 - row;  // the image's top row is the map's top
-    for (int x = 0; x < image->width; ++x) grid.at({x, y}) = lut[src[x]];
+  for (int p = 0; p < 256; ++p) lut[p] = PixelToOccupancy(static_cast<std::uint8_t>(p), meta);
+  for (int row = 0; row < image.height; ++row) {
+    const std::uint8_t* src = &image.pixels[static_cast<std::size_t>(row) * image.width];
+    const int y = image.height - 1 - row;  // the image's top row is the map's top
+    for (int x = 0; x < image.width; ++x) grid.at({x, y}) = lut[src[x]];
   }
   return grid;
 }
 
+GrayImage ImageFromGrid(const nav::Grid& grid, const MapServerMetadata& meta) {
+  // value (-1..100, offset by 1) -> pixel; map_saver's pixels first, then any exact match,
+  // then the pixel whose value is nearest.
+  int pixel_of[102];
+  int error_of[102];
+  for (int v = 0; v < 102; ++v) error_of[v] = 1 << 20;
+  auto offer = [&](int pixel) {
+    const int value = PixelToOccupancy(static_cast<std::uint8_t>(pixel), meta);
+    for (int v = 0; v < 102; ++v) {
+      const int err = std::abs(value - (v - 1)) * 2 + ((value < 0) != (v == 0) ? 1000 : 0);
+      if (err < error_of[v]) {
+        error_of[v] = err;
+        pixel_of[v] = pixel;
+      }
+    }
+  };
+  for (int p : {254, 0, 205}) offer(meta.negate ? 255 - p : p);
+  for (int p = 0; p < 256; ++p) offer(p);
+  if (meta.mode == MapServerMode::kTrinary) {
+    // Graded values have no trinary pixel: map_saver's rule (<= 25 free, >= 65 occupied).
+    for (int v = 1; v < 100; ++v) {
+      pixel_of[v + 1] = v <= 25 ? pixel_of[1] : v >= 65 ? pixel_of[101] : pixel_of[0];
+    }
+  } else if (error_of[0] != 0) {
+    // Scale has no unknown pixel; a mid grey (graded, never free) is the least wrong.
+    pixel_of[0] = meta.negate ? 50 : 205;
+  }
+  GrayImage image;
+  image.width = grid.width();
+  image.height = grid.height();
+  image.pixels.resize(grid.cells().size());
+  for (int y = 0; y < grid.height(); ++y) {
+    const std::size_t row = static_cast<std::size_t>(grid.height() - 1 - y);
+    for (int x = 0; x < grid.width(); ++x) {
+      const int v = std::clamp<int>(grid.at({x, y}), -1, 100);
+      image.pixels[row * grid.width() + x] = static_cast<std::uint8_t>(pixel_of[v + 1]);
+    }
+  }
+  return image;
+}
+
+std::string MapServerYaml(const MapServerMetadata& meta) {
+  const char* mode = meta.mode == MapServerMode::kScale ? "scale"
+                     : meta.mode == MapServerMode::kRaw ? "raw"
+                                                        : "trinary";
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "image" << YAML::Value << meta.image;
+  out << YAML::Key << "mode" << YAML::Value << mode;
+  out << YAML::Key << "resolution" << YAML::Value << ShortestNumber(meta.resolution);
+  out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << ShortestNumber(meta.origin.x()) << ShortestNumber(meta.origin.y()) << "0.0"
+      << YAML::EndSeq;
+  out << YAML::Key << "negate" << YAML::Value << (meta.negate ? "1" : "0");
+  out << YAML::Key << "occupied_thresh" << YAML::Value << ShortestNumber(meta.occupied_thresh);
+  out << YAML::Key << "free_thresh" << YAML::Value << ShortestNumber(meta.free_thresh);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
 Status SaveMapServerMap(const nav::Grid& grid, const std::string& yaml_path) {
+  return SaveMapServerMap(grid, yaml_path, MapServerMetadata{}, MapImageFormat::kPgm);
+}
+
+Status SaveMapServerMap(const nav::Grid& grid, const std::string& yaml_path,
+                        const MapServerMetadata& meta, MapImageFormat format) {
   if (grid.width() <= 0 || grid.height() <= 0) {
     return Status::Error("map_write_failed", "cannot save an empty grid to '" + yaml_path + "'");
   }
   const fs::path yaml(yaml_path);
-  const fs::path image_name = yaml.filename().replace_extension(".pgm");
+  const fs::path image_name =
+      yaml.filename().replace_extension(format == MapImageFormat::kPng ? ".png" : ".pgm");
   const fs::path image_path = yaml.parent_path() / image_name;
-
-  std::string pgm = "P5\n# autochair map\n" + std::to_string(grid.width()) + " " +
-                    std::to_string(grid.height()) + "\n255\n";
-  const std::size_t header = pgm.size();
-  pgm.resize(header + grid.cells().size());
-  for (int y = 0; y < grid.height(); ++y) {
-    const std::size_t row = static_cast<std::size_t>(grid.height() - 1 - y);
-    for (int x = 0; x < grid.width(); ++x) {
-      const std::int8_t v = grid.at({x, y});
-      const unsigned char pixel = v >= 0 && v <= 25 ? 254 : v >= 65 ? 0 : 205;
-      pgm[header + row * grid.width() + x] = static_cast<char>(pixel);
-    }
+  MapServerMetadata out = meta;
+  out.image = image_name.string();
+  out.origin = grid.origin();
+  out.resolution = grid.resolution();
+  const GrayImage image = ImageFromGrid(grid, out);
+  std::string bytes;
+  if (format == MapImageFormat::kPng) {
+    auto png = EncodePng(image);
+    if (!png.ok()) return png.status();
+    bytes = std::move(png).value();
+  } else {
+    bytes = EncodePgm(image);
   }
-
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  out << YAML::Key << "image" << YAML::Value << image_name.string();
-  out << YAML::Key << "mode" << YAML::Value << "trinary";
-  out << YAML::Key << "resolution" << YAML::Value << ShortestNumber(grid.resolution());
-  out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginSeq
-      << ShortestNumber(grid.origin().x()) << ShortestNumber(grid.origin().y()) << "0.0"
-      << YAML::EndSeq;
-  out << YAML::Key << "negate" << YAML::Value << "0";
-  out << YAML::Key << "occupied_thresh" << YAML::Value << "0.65";
-  out << YAML::Key << "free_thresh" << YAML::Value << "0.196";
-  out << YAML::EndMap;
-
-  if (Status s = WriteAtomically(image_path, pgm); !s.ok()) return s;
-  return WriteAtomically(yaml, std::string(out.c_str()) + "\n");
+  if (Status s = WriteAtomically(image_path, bytes); !s.ok()) return s;
+  return WriteAtomically(yaml, MapServerYaml(out));
 }
 
 }  // namespace autochair::maps

@@ -1,5 +1,22 @@
 # server/: configuration, the runtime that ticks the stack, HTTP/WebSocket, and main.
 add_library(server_core STATIC
+  api/api_error.cc
+  api/api_json.cc
+  api/api_server.cc
+  api/jobs.cc
+  api/map_edits.cc
+  api/map_transfer.cc
+  api/metrics.cc
+  api/openapi.cc
+  api/rate_limiter.cc
+  api/router.cc
+  api/routes_accounts.cc
+  api/routes_maps.cc
+  api/routes_motion.cc
+  api/routes_places.cc
+  api/routes_system.cc
+  api/telemetry.cc
+  api/ws_hub.cc
   app/app.cc
   app/data_dir.cc
   config/config.cc
@@ -18,6 +35,7 @@ add_library(server_core STATIC
   runtime/stages/nav_stage.cc
   runtime/stages/perception_stage.cc
   runtime/stages/recorder_stage.cc
+  runtime/teleop_stage.cc
 )
 target_link_libraries(server_core PUBLIC
   nav_core maps hw_sim hw_driver hw_replay hw_serial nav_perception nav_perception_memory

@@ -34,9 +34,13 @@ autochair_gtest(nav_core_tests unit
 target_link_libraries(nav_core_tests PRIVATE nav_core)
 
 autochair_gtest(maps_tests unit
+  maps/accounts_test.cc
   maps/database_test.cc
+  maps/map_server_formats_test.cc
   maps/map_server_io_test.cc
+  maps/map_store_test.cc
   maps/migration_test.cc
+  maps/migration_upgrade_test.cc
 )
 target_link_libraries(maps_tests PRIVATE maps SQLite::SQLite3)
 
@@ -51,6 +55,12 @@ autochair_gtest(server_tests unit
   server/runtime/stack_test.cc
 )
 target_link_libraries(server_tests PRIVATE server_core)
+
+autochair_gtest(api_tests unit
+  server/api/api_handler_test.cc
+  server/api/api_loopback_test.cc
+)
+target_link_libraries(api_tests PRIVATE server_core)
 
 autochair_gtest(nav_scenario_tests integration server/runtime/nav_scenarios_test.cc)
 target_link_libraries(nav_scenario_tests PRIVATE server_core)

@@ -7,9 +7,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include <thread>
+
+#include "maps/accounts.h"
 #include "maps/database.h"
+#include "maps/map_store.h"
 #include "nav/core/clock.h"
 #include "nav/core/log.h"
+#include "server/api/api_server.h"
 #include "server/app/data_dir.h"
 #include "server/config/config.h"
 #include "server/http/http_listener.h"
@@ -29,12 +34,79 @@ Usage:
   autochaird [options]              run the server (default: the simulated chair)
   autochaird --print-config [...]   print the effective config (defaults included) as JSON
   autochaird --check-config FILE    validate a config file and exit
+  autochaird token create --role R --name N [--data-dir D]
+                                    create a bearer token (printed once; stored hashed)
+  autochaird token revoke --name N [--data-dir D]
+                                    revoke every token of an account
 
 Options)";
 
 int Fail(const std::string& message, int code) {
   std::cerr << "autochaird: " << message << "\n";
   return code;
+}
+
+// The first start has no account: print an operator token once (only its hash is stored).
+nav::Status PrintFirstToken(maps::AccountStore& accounts, const api::ApiOptions& options) {
+  if (!options.print_first_token) return nav::Status::Ok();
+  auto count = accounts.List();
+  if (!count.ok()) return count.status();
+  if (!count->empty()) return nav::Status::Ok();
+  auto token = accounts.CreateToken("operator", maps::Role::kOperator, "first start");
+  if (!token.ok()) return token.status();
+  std::cout << "autochaird: first start: operator token (shown once, store it now):\n  " << *token
+            << std::endl;
+  return nav::Status::Ok();
+}
+
+// `autochaird token create|revoke ...`: works on the data folder's database, also while the
+// server runs (SQLite WAL).
+int TokenCommand(const std::vector<std::string>& args) {
+  po::options_description options("token options");
+  options.add_options()                                                          //
+      ("role", po::value<std::string>(), "operator, rider or viewer (create)")   //
+      ("name", po::value<std::string>(), "account name")                         //
+      ("config", po::value<std::string>(), "config file (for its data folder)")  //
+      ("data-dir", po::value<std::string>(), "data folder (default: the config's)");
+  if (args.size() < 2 || (args[1] != "create" && args[1] != "revoke")) {
+    return Fail("usage: autochaird token create --role R --name N | token revoke --name N", 2);
+  }
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(std::vector<std::string>(args.begin() + 2, args.end()))
+                  .options(options)
+                  .run(),
+              vm);
+  } catch (const po::error& e) {
+    return Fail(std::string(e.what()) + " (see --help)", 2);
+  }
+  if (!vm.count("name")) return Fail("token " + args[1] + " needs --name", 2);
+  nlohmann::json overrides = nlohmann::json::object();
+  if (vm.count("data-dir")) overrides["server"]["data_dir"] = vm["data-dir"].as<std::string>();
+  auto config = LoadConfig(vm.count("config") ? vm["config"].as<std::string>() : "", overrides);
+  if (!config.ok()) return Fail(config.status().message(), 2);
+  std::optional<maps::Role> role;
+  if (args[1] == "create") {
+    if (!vm.count("role")) return Fail("token create needs --role operator|rider|viewer", 2);
+    role = maps::ParseRole(vm["role"].as<std::string>());
+    if (!role) return Fail("--role must be operator, rider or viewer", 2);
+  }
+  if (auto s = PrepareDataDir(config->server.data_dir); !s.ok()) return Fail(s.message(), 1);
+  auto db = maps::Database::Open(
+      (std::filesystem::path(config->server.data_dir) / "autochair.db").string(),
+      maps::BundledMigrations());
+  if (!db.ok()) return Fail(db.status().message(), 1);
+  maps::AccountStore accounts(**db);
+  const std::string name = vm["name"].as<std::string>();
+  if (role) {
+    auto token = accounts.CreateToken(name, *role, "command line");
+    if (!token.ok()) return Fail(token.status().message(), 1);
+    std::cout << *token << std::endl;
+    return 0;
+  }
+  if (auto s = accounts.Revoke(name, "command line"); !s.ok()) return Fail(s.message(), 1);
+  std::cout << "revoked every token of " << name << std::endl;
+  return 0;
 }
 
 // Runs the server until SIGINT or SIGTERM. Order matters: nothing touches the disk before the
@@ -44,8 +116,24 @@ int Serve(const Config& config, const std::string& record_dir) {
   nav::ParseLogLevel(config.log.level, &level);
   nav::SetMinLogLevel(level);
 
-  boost::asio::io_context ioc(1);
-  RequestHandler handler;
+  const int threads = config.server.http.threads;
+  boost::asio::io_context ioc(threads);
+  // The listener binds with a placeholder handler; the API replaces it before accepting.
+  struct Forwarding final : RequestHandler {
+    const RequestHandler* target = nullptr;
+    Response Handle(const Request& r, const ClientInfo& c) const override {
+      return target ? target->Handle(r, c) : RequestHandler::Handle(r, c);
+    }
+    std::size_t BodyLimit(const Request& r) const override {
+      return target ? target->BodyLimit(r) : 0;
+    }
+    std::optional<Response> CheckUpgrade(const Request& r, const ClientInfo& c) const override {
+      return target ? target->CheckUpgrade(r, c) : RequestHandler::CheckUpgrade(r, c);
+    }
+    void TakeWebSocket(boost::beast::tcp_stream s, Request r, const ClientInfo& c) const override {
+      if (target) target->TakeWebSocket(std::move(s), std::move(r), c);
+    }
+  } handler;
   auto listener = HttpListener::Open(ioc, config.server.http, handler);
   if (!listener.ok()) return Fail(listener.status().message(), 1);
 
@@ -67,7 +155,18 @@ int Serve(const Config& config, const std::string& record_dir) {
   auto db = maps::Database::Open(db_path, maps::BundledMigrations());
   if (!db.ok()) return Fail(db.status().message(), 1);
   LOG_INFO("storage") << "database " << db_path << " at schema version " << (*db)->schema_version();
+  maps::MapStore store(**db);
+  maps::AccountStore accounts(**db);
+  if (auto s = PrintFirstToken(accounts, config.server.api); !s.ok()) return Fail(s.message(), 1);
+
+  api::ApiServer api(ioc, config.server.api, runtime, store, accounts,
+                     static_cast<std::size_t>(config.server.http.body_limit_bytes));
+  handler.target = &api;
+  if (auto s = api.LoadActiveMap("startup"); !s.ok()) {
+    LOG_WARNING("storage") << "active map not loaded: " << s.message();
+  }
   RealtimeRunner runner(runtime);
+  runner.set_after_tick([&] { api.OnTick(runtime.snapshot()); });
   runner.Start();
   LOG_INFO("runtime") << "ticking at " << config.runtime.control_hz << " Hz";
 
@@ -76,6 +175,7 @@ int Serve(const Config& config, const std::string& record_dir) {
     if (ec) return;
     LOG_INFO("main") << "signal " << signal << ": stopping";
     (*listener)->Stop();
+    api.Shutdown();
     ioc.stop();
   });
   (*listener)->Start();
@@ -83,7 +183,10 @@ int Serve(const Config& config, const std::string& record_dir) {
   LOG_INFO("http") << "listening on " << config.server.http.bind_address << ":" << port;
   std::cout << "autochaird is running: open http://localhost:" << port << std::endl;
 
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back([&ioc] { ioc.run(); });
   ioc.run();
+  for (auto& t : pool) t.join();
   runner.Stop();
   LOG_INFO("main") << "stopped";
   return 0;
@@ -92,6 +195,7 @@ int Serve(const Config& config, const std::string& record_dir) {
 }  // namespace
 
 int RunAutochaird(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "token") return TokenCommand(args);
   po::options_description options("Options");
   options.add_options()                                                              //
       ("help,h", "show this help")                                                   //

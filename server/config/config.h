@@ -11,6 +11,7 @@
 #include "nav/core/status.h"
 #include "nav/perception/obstacle_memory.h"
 #include "nav/perception/perception_options.h"
+#include "server/api/api_options.h"
 #include "server/http/http_server_options.h"
 #include "server/runtime/nav_options.h"
 #include "server/runtime/runtime_options.h"
@@ -20,11 +21,13 @@ namespace autochair::server {
 // Process-level settings of autochaird.
 struct ServerOptions {
   HttpServerOptions http;
+  api::ApiOptions api;
   std::string data_dir = "var";  // folder for the database and recordings (created if absent)
 
   template <class V>
   void VisitFields(V& v) {
     v.Section("http", http, "HTTP/WebSocket listener");
+    v.Section("api", api, "REST and WebSocket API: limits, origins, teleop");
     v.Field("data_dir", data_dir, "data folder: database, recordings");
   }
 };

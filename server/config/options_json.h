@@ -82,6 +82,17 @@ class JsonOptionsReader {
       field = std::move(out);
     }
   }
+  void Field(const char* key, std::vector<std::string>& field, const char*) {
+    if (const nlohmann::json* v = Take(key)) {
+      if (!v->is_array()) return Fail(Join(key), "expected an array of strings");
+      std::vector<std::string> out;
+      for (const auto& e : *v) {
+        if (!e.is_string()) return Fail(Join(key), "expected an array of strings");
+        out.push_back(e.get<std::string>());
+      }
+      field = std::move(out);
+    }
+  }
   void Field(const char* key, std::vector<std::array<double, 2>>& field, const char*) {
     if (const nlohmann::json* v = Take(key)) {
       std::vector<std::array<double, 2>> out;

@@ -11,6 +11,7 @@ struct HttpServerOptions {
   int port = 8080;                       // TCP port; 0 picks a free one (tests)
   int body_limit_bytes = 1 << 20;        // larger request bodies are refused with 413
   double request_timeout_s = 30.0;       // an idle or slow connection is closed after this
+  int threads = 2;                       // threads running the listener and connections
 
   template <class V>
   void VisitFields(V& v) {
@@ -20,6 +21,7 @@ struct HttpServerOptions {
             nav::Range{1024, 256 << 20});
     v.Field("request_timeout_s", request_timeout_s, "idle connection timeout, s",
             nav::Range{1, 3600});
+    v.Field("threads", threads, "I/O threads", nav::Range{1, 64});
   }
 };
 

@@ -20,7 +20,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
  private:
   void Read();
+  void OnHeader(boost::beast::error_code ec, std::size_t bytes);
   void OnRead(boost::beast::error_code ec, std::size_t bytes);
+  void Reply(Response res);
   void OnWrite(bool keep_alive, boost::beast::error_code ec, std::size_t bytes);
   void Close();
 
@@ -30,6 +32,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   const RequestHandler& handler_;
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<Response> response_;  // kept alive until the write completes
+  ClientInfo client_;
 };
 
 }  // namespace autochair::server

@@ -9,6 +9,7 @@
 
 #include "nav/core/grid.h"
 #include "nav/core/pose2.h"
+#include "nav/core/twist.h"
 #include "nav/costmap/zone_layer.h"
 
 namespace autochair::server {
@@ -58,7 +59,36 @@ struct SetZonesCommand {
   std::string source;
 };
 
-using Command = std::variant<StopCommand, ResumeCommand, GoalCommand, CancelCommand, SetMapCommand,
-                             SetZonesCommand>;
+// Switches what the stack is for: "idle" (no missions), "localization" (navigate on a stored
+// map) or "mapping" (build a map while guided). The API refuses "mapping" until SLAM lands.
+struct ModeCommand {
+  std::string mode;
+  std::string source;
+};
+
+// Where the chair is, told by a person (the localization may start from it).
+struct InitialPoseCommand {
+  nav::Pose2 map_T_base;
+  double sigma_xy = 0.5;   // standard deviation of the position, m
+  double sigma_yaw = 0.5;  // standard deviation of the heading, rad
+  std::string source;
+};
+
+// One message of a teleop stream (guided mapping): drive at this velocity until the next
+// message, or stop once the stream has been silent for the dead-man timeout. It passes the
+// safety gate like the navigator's requests.
+struct TeleopCommand {
+  nav::Twist twist;  // base frame: m/s, rad/s
+  std::string source;
+};
+
+// "Go through the door ahead". The API refuses it until door traversal lands in the stack.
+struct DoorCommand {
+  std::string source;
+};
+
+using Command =
+    std::variant<StopCommand, ResumeCommand, GoalCommand, CancelCommand, SetMapCommand,
+                 SetZonesCommand, ModeCommand, InitialPoseCommand, TeleopCommand, DoorCommand>;
 
 }  // namespace autochair::server

@@ -36,6 +36,14 @@ void Runtime::Apply(const Command& command) {
     if (state_.estop_latched) LOG_INFO("runtime") << "e-stop released by " << resume->source;
     state_.estop_latched = false;
     state_.estop_reason.clear();
+  } else if (const auto* mode = std::get_if<ModeCommand>(&command)) {
+    if (state_.mode != mode->mode) {
+      LOG_INFO("runtime") << "mode " << state_.mode << " -> " << mode->mode << " by "
+                          << mode->source;
+    }
+    state_.mode = mode->mode;
+  } else if (const auto* pose = std::get_if<InitialPoseCommand>(&command)) {
+    state_.initial_pose = nav::MakeStamped(state_.now, pose->map_T_base);
   }
   for (auto& stage : stages_) stage->OnCommand(command, state_);
 }

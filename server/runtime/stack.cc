@@ -6,6 +6,7 @@
 #include "server/runtime/stages/localization_stage.h"
 #include "server/runtime/stages/nav_stage.h"
 #include "server/runtime/stages/perception_stage.h"
+#include "server/runtime/teleop_stage.h"
 
 namespace autochair::server {
 
@@ -41,6 +42,9 @@ nav::Result<std::shared_ptr<Devices>> BuildStack(const Config& config, Runtime& 
   runtime.AddStage(
       std::make_unique<LocalizationStage>(*devices, config.nav.localization, map_T_start));
   runtime.AddStage(std::make_unique<NavStage>(config.nav, config.chair, std::move(map)));
+  const TeleopOptions teleop{config.server.api.teleop_timeout_s, config.server.api.teleop_max_speed,
+                             config.server.api.teleop_max_turn_rate};
+  runtime.AddStage(std::make_unique<TeleopStage>(teleop, config.nav.safety, config.chair));
   runtime.AddStage(
       std::make_unique<DriveStage>(*devices, sensors_ref, config.chair, config.driver));
   return devices;

@@ -85,6 +85,15 @@ struct RuntimeState {
   hw::JoystickCommand joystick;
 
   std::optional<SimTruth> sim;
+
+  // What the stack is for: "idle", "localization" or "mapping" (ModeCommand).
+  std::string mode = "localization";
+  // The latest initial pose a person gave, stamped when it was applied (InitialPoseCommand).
+  std::optional<nav::Stamped<nav::Pose2>> initial_pose;
+  // Teleop (guided mapping): driving from a dead-man stream; `last_message` is the tick time
+  // the newest message was applied at.
+  bool teleop_active = false;
+  std::optional<nav::Time> teleop_last_message;
 };
 
 }  // namespace autochair::server

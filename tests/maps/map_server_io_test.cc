@@ -216,7 +216,7 @@ TEST_F(MapServerIoTest, BadImagesAreTyped) {
   EXPECT_THAT(truncated.message(), HasSubstr("m.pgm"));
   EXPECT_EQ(code_for("P2\n3 2\n255\n1 2 3\n").code(), "bad_map_image");
   EXPECT_EQ(code_for("P2\n1 1\n10\n11\n").code(), "bad_map_image");
-  EXPECT_EQ(code_for("\x89PNG\r\n\x1a\n0000").code(), "unsupported_map");
+  EXPECT_EQ(code_for("\x89PNG\r\n\x1a\n0000").code(), "bad_map_image");
   EXPECT_EQ(code_for("").code(), "bad_map_image");
 }
 

@@ -1,0 +1,398 @@
+#include "server/api/ws_hub.h"
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/beast/core/buffers_to_string.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <deque>
+#include <set>
+
+#include "nav/core/log.h"
+
+namespace autochair::server::api {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+using SteadyClock = std::chrono::steady_clock;
+
+const std::vector<std::string>& WsTopics() {
+  static const std::vector<std::string> topics = {"status",        "pose",    "path", "scan",
+                                                  "local_costmap", "map",     "goal", "door",
+                                                  "events",        "progress"};
+  return topics;
+}
+
+std::string WsEnvelope(const std::string& op, const nlohmann::json& id, const std::string& topic,
+                       const nlohmann::json& msg) {
+  nlohmann::json j = {{"op", op}};
+  if (!id.is_null()) j["id"] = id;
+  if (!topic.empty()) j["topic"] = topic;
+  j["msg"] = msg;
+  return j.dump();
+}
+
+namespace {
+
+WsFrame TextFrame(const std::string& topic, const nlohmann::json& msg) {
+  return {topic, std::make_shared<const std::string>(WsEnvelope("message", nullptr, topic, msg)),
+          false};
+}
+
+}  // namespace
+
+// One WebSocket client, on its own strand.
+class WsSession : public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(beast::tcp_stream stream, WsHub& hub, std::string account)
+      : ws_(std::move(stream)), hub_(hub), account_(std::move(account)) {}
+
+  void Start(Request request) {
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+      res.set(http::field::server, "autochaird");
+      res.set(http::field::sec_websocket_protocol, kWsSubprotocol);
+    }));
+    ws_.read_message_max(64 * 1024);
+    auto req = std::make_shared<Request>(std::move(request));
+    boost::asio::dispatch(ws_.get_executor(), [self = shared_from_this(), req] {
+      self->ws_.async_accept(*req, [self, req](beast::error_code ec) { self->OnAccept(ec); });
+    });
+  }
+
+  // Called with each tick's frames (any thread): sends the subscribed ones at their throttle.
+  void Offer(std::shared_ptr<const std::vector<WsFrame>> frames) {
+    boost::asio::post(ws_.get_executor(), [self = shared_from_this(), frames] {
+      const auto now = SteadyClock::now();
+      for (const WsFrame& f : *frames) {
+        auto it = self->subs_.find(f.topic);
+        if (it == self->subs_.end()) continue;
+        Subscription& sub = it->second;
+        // Tiles of one map update all go out together; a throttle applies between updates.
+        if (f.topic != "map" && f.topic != "progress" && f.topic != "events" &&
+            now - sub.last_sent < sub.throttle) {
+          continue;
+        }
+        sub.last_sent = now;
+        self->Enqueue(f.data, f.binary, true);
+      }
+    });
+  }
+
+  void Close() {
+    boost::asio::post(ws_.get_executor(), [self = shared_from_this()] {
+      if (!self->open_) return;
+      self->open_ = false;
+      self->ws_.async_close(websocket::close_code::going_away, [self](beast::error_code) {});
+    });
+  }
+
+ private:
+  struct Subscription {
+    SteadyClock::duration throttle{};
+    SteadyClock::time_point last_sent{};
+  };
+  struct Outgoing {
+    std::shared_ptr<const std::string> data;
+    bool binary = false;
+    bool droppable = true;  // telemetry; replies to the client are not dropped
+  };
+
+  void OnAccept(beast::error_code ec) {
+    if (ec) return;
+    open_ = true;
+    hub_.Register(shared_from_this());
+    nlohmann::json hello = {{"version", "1"},
+                            {"protocol", kWsSubprotocol},
+                            {"topics", WsTopics()},
+                            {"account", account_},
+                            {"queue_capacity", hub_.options().ws_queue_capacity}};
+    Reply("hello", nullptr, "", hello);
+    Read();
+  }
+
+  void Read() {
+    ws_.async_read(
+        in_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnRead(ec); });
+  }
+
+  void OnRead(beast::error_code ec) {
+    if (ec) return Closed();
+    const std::string text = beast::buffers_to_string(in_.data());
+    in_.consume(in_.size());
+    HandleMessage(text);
+    Read();
+  }
+
+  void Closed() {
+    open_ = false;
+    queue_.clear();
+    hub_.Unregister(this);
+  }
+
+  void HandleMessage(const std::string& text) {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object() || !j.contains("op") || !j["op"].is_string()) {
+      return Error(nullptr, "invalid_json", "expected {\"op\", \"id\", \"topic\", \"msg\"}");
+    }
+    const nlohmann::json id = j.value("id", nlohmann::json(nullptr));
+    const std::string op = j["op"];
+    if (op == "ping") return Reply("pong", id, "", nlohmann::json::object());
+    if (op != "subscribe" && op != "unsubscribe") {
+      return Error(id, "invalid_argument", "unknown op '" + op + "'");
+    }
+    std::vector<std::string> topics;
+    if (j.contains("topic") && j["topic"].is_string()) topics.push_back(j["topic"]);
+    if (j.contains("topics") && j["topics"].is_array()) {
+      for (const auto& t : j["topics"]) {
+        if (t.is_string()) topics.push_back(t);
+      }
+    }
+    if (topics.empty()) return Error(id, "invalid_argument", "give a topic or topics");
+    for (const auto& t : topics) {
+      if (std::find(WsTopics().begin(), WsTopics().end(), t) == WsTopics().end()) {
+        return Error(id, "invalid_argument", "unknown topic '" + t + "'");
+      }
+    }
+    int throttle_ms = 0;
+    const nlohmann::json msg = j.value("msg", nlohmann::json::object());
+    if (msg.is_object() && msg.contains("throttle_ms")) {
+      if (!msg["throttle_ms"].is_number_integer() || msg["throttle_ms"].get<long long>() < 0 ||
+          msg["throttle_ms"].get<long long>() > 600000) {
+        return Error(id, "invalid_argument", "throttle_ms must be an integer within 0..600000");
+      }
+      throttle_ms = msg["throttle_ms"].get<int>();
+    }
+    for (const auto& t : topics) {
+      if (op == "unsubscribe") {
+        subs_.erase(t);
+        continue;
+      }
+      subs_[t].throttle = std::chrono::milliseconds(throttle_ms);
+    }
+    Reply("ack", id, "", {{"op", op}, {"topics", topics}, {"throttle_ms", throttle_ms}});
+    if (op == "subscribe") {
+      // The current state at once, so a new client need not wait for a change.
+      const auto now = SteadyClock::now();
+      for (const auto& t : topics) {
+        for (const WsFrame& f : hub_.Latest(t)) Enqueue(f.data, f.binary, true);
+        subs_[t].last_sent = now;
+      }
+    }
+  }
+
+  void Reply(const std::string& op, const nlohmann::json& id, const std::string& topic,
+             const nlohmann::json& msg) {
+    Enqueue(std::make_shared<const std::string>(WsEnvelope(op, id, topic, msg)), false, false);
+  }
+  void Error(const nlohmann::json& id, const std::string& code, const std::string& message) {
+    Reply("error", id, "", {{"code", code}, {"message", message}});
+  }
+
+  void Enqueue(std::shared_ptr<const std::string> data, bool binary, bool droppable) {
+    if (!open_) return;
+    const std::size_t capacity = static_cast<std::size_t>(hub_.options().ws_queue_capacity);
+    if (queue_.size() >= capacity) {
+      // Drop the oldest telemetry that is not being written right now.
+      auto victim = queue_.end();
+      for (auto it = queue_.begin() + (writing_ ? 1 : 0); it != queue_.end(); ++it) {
+        if (it->droppable) {
+          victim = it;
+          break;
+        }
+      }
+      if (victim != queue_.end()) {
+        queue_.erase(victim);
+        hub_.metrics().Add("autochair_ws_dropped_messages_total", {});
+      } else if (droppable) {
+        hub_.metrics().Add("autochair_ws_dropped_messages_total", {});
+        return;
+      } else if (queue_.size() >= 2 * capacity) {
+        // A client flooding requests without reading replies: close it.
+        queue_.clear();
+        return Close();
+      }
+    }
+    queue_.push_back({std::move(data), binary, droppable});
+    if (!writing_) Write();
+  }
+
+  void Write() {
+    writing_ = true;
+    ws_.binary(queue_.front().binary);
+    ws_.async_write(
+        boost::asio::buffer(*queue_.front().data),
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnWrite(ec); });
+  }
+
+  void OnWrite(beast::error_code ec) {
+    writing_ = false;
+    if (ec) return Closed();
+    if (!queue_.empty()) queue_.pop_front();
+    if (!queue_.empty() && open_) Write();
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  WsHub& hub_;
+  std::string account_;
+  beast::flat_buffer in_;
+  std::map<std::string, Subscription> subs_;
+  std::deque<Outgoing> queue_;
+  bool writing_ = false;
+  bool open_ = false;
+};
+
+WsHub::WsHub(boost::asio::io_context& ioc, const ApiOptions& options, MetricsRegistry& metrics)
+    : ioc_(ioc), options_(options), metrics_(metrics), strand_(boost::asio::make_strand(ioc)) {
+  metrics_.Describe("autochair_ws_clients", "gauge", "WebSocket clients connected");
+  metrics_.Describe("autochair_ws_dropped_messages_total", "counter",
+                    "telemetry messages dropped from slow WebSocket clients' queues");
+  metrics_.Set("autochair_ws_clients", {}, 0);
+  metrics_.Add("autochair_ws_dropped_messages_total", {}, 0);
+}
+
+void WsHub::Accept(beast::tcp_stream stream, Request request, std::string account) {
+  std::make_shared<WsSession>(std::move(stream), *this, std::move(account))
+      ->Start(std::move(request));
+}
+
+void WsHub::Register(const std::shared_ptr<WsSession>& session) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sessions_.push_back(session);
+  metrics_.Set("autochair_ws_clients", {}, static_cast<double>(sessions_.size()));
+}
+
+void WsHub::Unregister(const WsSession* session) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::erase_if(sessions_, [&](const std::weak_ptr<WsSession>& w) {
+    auto s = w.lock();
+    return !s || s.get() == session;
+  });
+  metrics_.Set("autochair_ws_clients", {}, static_cast<double>(sessions_.size()));
+}
+
+int WsHub::clients() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(sessions_.size());
+}
+
+void WsHub::CloseAll() {
+  std::vector<std::shared_ptr<WsSession>> all;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& w : sessions_) {
+      if (auto s = w.lock()) all.push_back(s);
+    }
+  }
+  for (auto& s : all) s->Close();
+}
+
+std::vector<WsFrame> WsHub::Latest(const std::string& topic) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = latest_.find(topic);
+  return it == latest_.end() ? std::vector<WsFrame>{} : it->second;
+}
+
+void WsHub::Publish(std::shared_ptr<const Snapshot> snapshot) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = std::move(snapshot);
+    if (broadcast_queued_) return;
+    broadcast_queued_ = true;
+  }
+  boost::asio::post(strand_, [self = shared_from_this()] { self->Broadcast(); });
+}
+
+void WsHub::PublishMessage(const std::string& topic, const nlohmann::json& msg) {
+  boost::asio::post(strand_, [self = shared_from_this(), topic, msg] {
+    std::vector<WsFrame> frames = {TextFrame(topic, msg)};
+    {
+      std::lock_guard<std::mutex> lock(self->mutex_);
+      self->latest_[topic] = frames;
+    }
+    self->Offer(std::move(frames));
+  });
+}
+
+void WsHub::Broadcast() {
+  std::shared_ptr<const Snapshot> snap;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    snap = std::move(pending_);
+    broadcast_queued_ = false;
+  }
+  if (!snap) return;
+  const Snapshot* prev = previous_.get();
+  const RuntimeState& s = snap->state;
+  std::map<std::string, std::vector<WsFrame>> frames;
+  frames["status"] = {TextFrame("status", StatusJson(*snap))};
+  frames["pose"] = {TextFrame("pose", PoseMessage(*snap))};
+  if (!prev || prev->state.nav.path != s.nav.path)
+    frames["path"] = {TextFrame("path", PathMessage(*snap))};
+  if (!prev || prev->state.perception != s.perception) {
+    frames["scan"] = {TextFrame("scan", ScanMessage(*snap))};
+  }
+  const nlohmann::json goal = GoalMessage(*snap);
+  nlohmann::json goal_key = goal;
+  goal_key.erase("t");
+  goal_key.erase("tick");
+  if (goal_key.dump() != last_goal_) {
+    last_goal_ = goal_key.dump();
+    frames["goal"] = {TextFrame("goal", goal)};
+  }
+  if (!prev) frames["door"] = {TextFrame("door", DoorMessage(*snap))};
+  if (s.nav.events_total != events_sent_) {
+    frames["events"] = {TextFrame("events", EventsMessage(*snap, events_sent_))};
+    events_sent_ = s.nav.events_total;
+  }
+  // Binary topics cost PNG encoding: only when they changed (and the local costmap at most
+  // at 2 Hz; clients that want it slower throttle further).
+  if (s.nav.local_costmap && (!prev || prev->state.nav.local_costmap != s.nav.local_costmap) &&
+      s.tick % 5 == 0) {
+    frames["local_costmap"] = {
+        {"local_costmap",
+         std::make_shared<const std::string>(CostmapFrame("local_costmap", *s.nav.local_costmap,
+                                                          static_cast<std::uint64_t>(s.tick))),
+         true}};
+  }
+  if (s.nav.global_costmap && (!prev || prev->state.nav.global_costmap != s.nav.global_costmap)) {
+    std::vector<WsFrame> tiles;
+    for (auto& t : tiler_.Changed(*s.nav.global_costmap, static_cast<std::uint64_t>(s.tick))) {
+      tiles.push_back({"map", std::make_shared<const std::string>(std::move(t)), true});
+    }
+    if (!tiles.empty()) frames["map"] = std::move(tiles);
+  }
+  previous_ = snap;
+
+  std::vector<WsFrame> all;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [topic, list] : frames) {
+      if (topic == "map") {
+        std::vector<WsFrame> every;
+        for (auto& t : tiler_.All()) {
+          every.push_back({"map", std::make_shared<const std::string>(t), true});
+        }
+        latest_["map"] = std::move(every);
+      } else if (topic != "events") {
+        latest_[topic] = list;
+      }
+      all.insert(all.end(), list.begin(), list.end());
+    }
+  }
+  Offer(std::move(all));
+}
+
+void WsHub::Offer(std::vector<WsFrame> frames) {
+  auto shared = std::make_shared<const std::vector<WsFrame>>(std::move(frames));
+  std::vector<std::shared_ptr<WsSession>> live;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& w : sessions_) {
+      if (auto s = w.lock()) live.push_back(std::move(s));
+    }
+  }
+  for (auto& s : live) s->Offer(shared);
+}
+
+}  // namespace autochair::server::api

@@ -1,0 +1,158 @@
+#include "maps/map_store.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/maps/test_db.h"
+
+namespace autochair::maps {
+namespace {
+
+using ::testing::HasSubstr;
+
+nav::Grid RandomGrid(int w, int h, unsigned seed) {
+  nav::Grid grid(Eigen::Vector2d(-3.25, 1.5), 0.05, w, h);
+  std::mt19937 rng(seed);
+  for (auto& c : grid.cells()) c = static_cast<std::int8_t>(static_cast<int>(rng() % 102) - 1);
+  return grid;
+}
+
+class MapStoreTest : public TestDbFixture {
+ protected:
+  void SetUp() override {
+    TestDbFixture::SetUp();
+    store_ = std::make_unique<MapStore>(*db_);
+  }
+  std::unique_ptr<MapStore> store_;
+};
+
+TEST_F(MapStoreTest, StoredGridsAreLossless) {
+  const nav::Grid grid = RandomGrid(37, 23, 3);
+  auto png = EncodeGridPng(grid);
+  ASSERT_TRUE(png.ok());
+  auto back = DecodeGridPng(*png, grid.origin(), grid.resolution());
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(*back, grid);
+}
+
+TEST_F(MapStoreTest, VersionsAreNumberedImmutableAndApprovedOnce) {
+  auto map = store_->CreateMap("home", "alice");
+  ASSERT_TRUE(map.ok()) << map.status().ToString();
+  EXPECT_EQ(store_->CreateMap("home", "bob").status().code(), "already_exists");
+  const nav::Grid g1 = RandomGrid(20, 10, 1);
+  auto v1 = store_->AddVersion(map->id, g1, "import", "alice", std::nullopt, "first");
+  ASSERT_TRUE(v1.ok()) << v1.status().ToString();
+  EXPECT_EQ(v1->number, 1);
+  auto v2 = store_->AddVersion(map->id, RandomGrid(20, 10, 2), "edit", "bob", v1->id, "");
+  ASSERT_TRUE(v2.ok());
+  EXPECT_EQ(v2->number, 2);
+  EXPECT_EQ(v2->parent_id, v1->id);
+  EXPECT_EQ(store_->AddVersion(map->id, g1, "magic", "x", std::nullopt, "").status().code(),
+            "invalid_argument");
+  // A parent from another map is refused.
+  auto other = store_->CreateMap("office", "alice");
+  ASSERT_TRUE(other.ok());
+  EXPECT_EQ(store_->AddVersion(other->id, g1, "edit", "x", v1->id, "").status().code(),
+            "invalid_argument");
+
+  auto loaded = store_->LoadGrid(v1->id);
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(*loaded, g1);
+  EXPECT_EQ(store_->GetMap(map->id)->versions, 2);
+
+  // The database itself refuses to change a version's grid.
+  EXPECT_FALSE(db_->Exec("UPDATE map_versions SET grid_png = x'00'", "tamper").ok());
+
+  EXPECT_EQ(store_->Activate(map->id, v1->id, "alice").code(), "conflict");  // not approved
+  ASSERT_TRUE(store_->Approve(map->id, v1->id, "alice").ok());
+  EXPECT_EQ(store_->Approve(map->id, v1->id, "alice").code(), "conflict");
+  ASSERT_TRUE(store_->Activate(map->id, v1->id, "alice").ok());
+  auto active = store_->ActiveVersion();
+  ASSERT_TRUE(active.ok() && active->has_value());
+  EXPECT_EQ((*active)->id, v1->id);
+  EXPECT_TRUE((*active)->approved_by == std::optional<std::string>("alice"));
+  EXPECT_EQ(store_->GetVersion(other->id, v1->id).status().code(), "not_found");
+  EXPECT_EQ(store_->DeleteMap(map->id, "alice").code(), "conflict");  // active
+  ASSERT_TRUE(store_->DeleteMap(other->id, "alice").ok());
+  EXPECT_EQ(store_->GetMap(other->id).status().code(), "not_found");
+}
+
+TEST_F(MapStoreTest, DestinationsHaveUniqueNamesPerMap) {
+  auto a = store_->CreateMap("a", "x");
+  auto b = store_->CreateMap("b", "x");
+  ASSERT_TRUE(a.ok() && b.ok());
+  auto kitchen = store_->PutDestination({0, a->id, "kitchen", nav::Pose2(1, 2, 0.5)}, "x");
+  ASSERT_TRUE(kitchen.ok()) << kitchen.status().ToString();
+  EXPECT_EQ(store_->PutDestination({0, a->id, "kitchen", nav::Pose2()}, "x").status().code(),
+            "already_exists");
+  EXPECT_TRUE(store_->PutDestination({0, b->id, "kitchen", nav::Pose2()}, "x").ok());
+  EXPECT_EQ(store_->PutDestination({0, a->id, "", nav::Pose2()}, "x").status().code(),
+            "invalid_argument");
+  auto moved = store_->PutDestination({kitchen->id, a->id, "kitchen", nav::Pose2(3, 4, 1)}, "x");
+  ASSERT_TRUE(moved.ok());
+  auto list = store_->ListDestinations(a->id);
+  ASSERT_TRUE(list.ok());
+  ASSERT_EQ(list->size(), 1u);
+  EXPECT_DOUBLE_EQ((*list)[0].pose.x(), 3.0);
+  EXPECT_DOUBLE_EQ((*list)[0].pose.yaw(), 1.0);
+  EXPECT_TRUE(store_->DeleteDestination(a->id, kitchen->id, "x").ok());
+  EXPECT_EQ(store_->DeleteDestination(a->id, kitchen->id, "x").code(), "not_found");
+  EXPECT_EQ(store_->ListDestinations(999).status().code(), "not_found");
+}
+
+TEST_F(MapStoreTest, ZonesAreValidatedAndKeepTheirPolygon) {
+  auto m = store_->CreateMap("m", "x");
+  ASSERT_TRUE(m.ok());
+  ZoneRecord z{0, m->id, "stairs", "keep_out", 0.0, {{0, 0}, {1, 0}, {1, 1}}};
+  auto saved = store_->PutZone(z, "x");
+  ASSERT_TRUE(saved.ok()) << saved.status().ToString();
+  auto read = store_->GetZone(m->id, saved->id);
+  ASSERT_TRUE(read.ok());
+  EXPECT_EQ(read->polygon, z.polygon);
+  ZoneRecord slow{0, m->id, "hall", "slow", 0.0, {{0, 0}, {1, 0}, {1, 1}}};
+  EXPECT_THAT(store_->PutZone(slow, "x").status().message(), HasSubstr("speed_limit"));
+  slow.speed_limit = 0.4;
+  EXPECT_TRUE(store_->PutZone(slow, "x").ok());
+  ZoneRecord bad = z;
+  bad.kind = "lava";
+  EXPECT_EQ(store_->PutZone(bad, "x").status().code(), "invalid_argument");
+  bad = z;
+  bad.polygon.pop_back();
+  EXPECT_THAT(store_->PutZone(bad, "x").status().message(), HasSubstr("3 corners"));
+  EXPECT_EQ(store_->ListZones(m->id)->size(), 2u);
+  EXPECT_TRUE(store_->DeleteZone(m->id, saved->id, "x").ok());
+  EXPECT_EQ(store_->ListZones(m->id)->size(), 1u);
+}
+
+TEST_F(MapStoreTest, GoalsSupersedeAndFinish) {
+  auto g1 = store_->AddGoal(R"({"destination":"kitchen"})", "rider");
+  ASSERT_TRUE(g1.ok());
+  auto g2 = store_->AddGoal(R"({"destination":"bed"})", "rider");
+  ASSERT_TRUE(g2.ok());
+  EXPECT_EQ(store_->GetGoal(g1->id)->state, "superseded");
+  ASSERT_TRUE(store_->FinishActiveGoal("failed", "blocked", "The way is blocked.").ok());
+  auto done = store_->GetGoal(g2->id);
+  ASSERT_TRUE(done.ok());
+  EXPECT_EQ(done->state, "failed");
+  EXPECT_EQ(done->failure_code, "blocked");
+  EXPECT_FALSE(store_->ActiveGoal()->has_value());
+  EXPECT_EQ(store_->ListGoals(10)->size(), 2u);
+}
+
+TEST_F(MapStoreTest, EveryChangeIsAudited) {
+  auto m = store_->CreateMap("m", "alice");
+  ASSERT_TRUE(m.ok());
+  ASSERT_TRUE(store_->PutDestination({0, m->id, "door", nav::Pose2()}, "bob").ok());
+  auto log = store_->ListAudit(10);
+  ASSERT_TRUE(log.ok());
+  ASSERT_EQ(log->size(), 2u);
+  EXPECT_EQ((*log)[0].actor, "bob");
+  EXPECT_EQ((*log)[0].action, "destination.put");
+  EXPECT_EQ((*log)[1].action, "map.create");
+  EXPECT_TRUE(store_->Ping().ok());
+}
+
+}  // namespace
+}  // namespace autochair::maps
