@@ -27,6 +27,7 @@ add_library(server_core STATIC
   http/request_handler.cc
   runtime/lockstep_runner.cc
   runtime/realtime_runner.cc
+  runtime/pose_history.cc
   runtime/runtime.cc
   runtime/devices.cc
   runtime/stack.cc

@@ -83,4 +83,17 @@ LaserScan ScanProjector::Project(const LabeledCloud& cloud, Time stamp) const {
   return scan;
 }
 
+bool ScanSeesPast(const LaserScan& scan, const Pose2& sensor, const Eigen::Vector2d& p,
+                  double margin) {
+  if (scan.ranges.empty() || !(scan.angle_increment > 0)) return false;
+  const Eigen::Vector2d local = sensor.inverse() * p;
+  const double index = (std::atan2(local.y(), local.x()) - scan.angle_min) / scan.angle_increment;
+  if (!(index >= 0) || index >= static_cast<double>(scan.ranges.size())) return false;
+  float reading = scan.ranges[static_cast<std::size_t>(index)];
+  if (std::isnan(reading)) return false;
+  if (std::isinf(reading)) reading = scan.range_max;
+  const double d = local.norm();
+  return d >= scan.range_min && d + margin <= reading;
+}
+
 }  // namespace autochair::nav::perception

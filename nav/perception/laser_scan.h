@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "nav/core/pose2.h"
 #include "nav/core/time.h"
 #include "nav/perception/depth_rays.h"
 #include "nav/perception/perception_options.h"
@@ -46,5 +47,11 @@ class ScanProjector {
   float cell_size_ = 0.0f;  // m
   std::vector<float> visible_floor_;
 };
+
+// True when the scan saw past p: p (map frame) lies in a bin whose reading reaches at least
+// `margin` beyond it (a clear bin reaches range_max). `sensor` is the chair's map pose when the
+// scan was taken. Unknown bins and points outside [range_min, range_max] are not seen past.
+bool ScanSeesPast(const LaserScan& scan, const Pose2& sensor, const Eigen::Vector2d& p,
+                  double margin);
 
 }  // namespace autochair::nav::perception

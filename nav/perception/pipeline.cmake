@@ -4,6 +4,7 @@ add_library(nav_perception STATIC
   ${CMAKE_CURRENT_LIST_DIR}/depth_to_cloud.cc
   ${CMAKE_CURRENT_LIST_DIR}/laser_scan.cc
   ${CMAKE_CURRENT_LIST_DIR}/normals.cc
+  ${CMAKE_CURRENT_LIST_DIR}/obstacle_tracker.cc
   ${CMAKE_CURRENT_LIST_DIR}/perception_pipeline.cc
   ${CMAKE_CURRENT_LIST_DIR}/projection.cc
   ${CMAKE_CURRENT_LIST_DIR}/segmentation.cc

@@ -12,8 +12,22 @@
 namespace autochair::nav::planning {
 namespace {
 
+// Distance from a disc (centre in the map frame, radius) to a pose's footprint rectangle; 0 or
+// less when they overlap.
+double DiscGap(const costmap::Footprint& f, const Pose2& pose, const Eigen::Vector2d& centre,
+               double radius) {
+  const Eigen::Vector2d q = pose.inverse() * centre;
+  const double dx = std::max({f.back - q.x(), 0.0, q.x() - f.front});
+  const double dy = std::max(std::abs(q.y()) - f.half_width, 0.0);
+  return std::hypot(dx, dy) - radius;
+}
+
 constexpr double kSharpTurn = 0.6;    // a path turn this sharp (rad within 0.3 m) is a corner
 constexpr double kCornerSpeed = 0.2;  // speed when reaching a corner, m/s
+// The way on from a corner is the path's direction this far past it, m.
+constexpr double kCornerSpan = 0.35;
+// How long after a rollout's end a moving obstacle must still miss the chair standing there, s.
+constexpr double kMovingAfterS = 1.5;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPredictionStep = 0.02;  // s
@@ -112,7 +126,10 @@ void LocalController::SetPath(std::vector<Pose2> path) {
   progress_s_ = 0;
   located_ = false;
   still_steps_ = 0;
-  if (!same_goal) mode_ = Mode::kFollow;
+  if (!same_goal) {
+    mode_ = Mode::kFollow;
+    corner_yaw_.reset();
+  }
 }
 
 void LocalController::Reset() {
@@ -121,6 +138,7 @@ void LocalController::Reset() {
   located_ = false;
   still_steps_ = 0;
   mode_ = Mode::kFollow;
+  corner_yaw_.reset();
   sent_.clear();
 }
 
@@ -147,6 +165,11 @@ Pose2 LocalController::Predict(const ControlInput& in, Twist* velocity) const {
   }
   *velocity = sent_.empty() ? in.velocity : sent_.back().twist;
   return pose;
+}
+
+double LocalController::FootprintGap(const Pose2& pose, const Eigen::Vector2d& centre,
+                                     double radius) const {
+  return DiscGap(padded_footprint_, pose, centre, radius);
 }
 
 double LocalController::FieldAt(const Eigen::Vector2d& p) const {
@@ -191,6 +214,27 @@ bool LocalController::RolloutClear(const Pose2& start, const Twist& first, bool 
     double c = 0;
     if (!PoseClear(pose, &c)) return false;
     least = std::min(least, c);
+    if (moving_) {
+      const Time at = rollout_start_ + FromSeconds(elapsed);
+      for (const MovingObstacle& m : *moving_) {
+        // Already touching at the start: the prediction is wrong there (or it is too late).
+        if (FootprintGap(start, m.At(rollout_start_), m.radius) <= 0) continue;
+        const double gap = FootprintGap(pose, m.At(at), m.radius);
+        if (gap <= 0) return false;
+        least = std::min(least, gap);
+      }
+    }
+  }
+  // People keep walking after the rollout ends: the chair, standing at its end (it can always
+  // stop there), must not be where they will be for a while longer either.
+  if (moving_) {
+    for (double extra = dt; extra <= kMovingAfterS + 1e-9; extra += dt) {
+      const Time at = rollout_start_ + FromSeconds(elapsed + extra);
+      for (const MovingObstacle& m : *moving_) {
+        if (FootprintGap(start, m.At(rollout_start_), m.radius) <= 0) continue;
+        if (FootprintGap(pose, m.At(at), m.radius) <= 0) return false;
+      }
+    }
   }
   *clearance = least;
   *end = pose;
@@ -292,6 +336,7 @@ ControlOutput LocalController::Finish(ControlOutput out, const Twist& command, T
   const Time oldest = now - FromSeconds(options_.latency_s + kHistory);
   while (!sent_.empty() && sent_.front().time < oldest) sent_.pop_front();
   map_ = nullptr;
+  moving_ = nullptr;
   return out;
 }
 
@@ -310,6 +355,8 @@ ControlOutput LocalController::Step(const ControlInput& in) {
     return Finish(out, Twist{}, in.now);
   }
   map_ = in.local_costmap;
+  moving_ = in.moving.empty() ? nullptr : &in.moving;
+  rollout_start_ = in.now + FromSeconds(o.latency_s);
   // Clearances matter up to where the footprint is surely free plus the comfort band; the
   // bounded transform is exact that far and several times faster.
   const double reach =
@@ -362,25 +409,44 @@ ControlOutput LocalController::Step(const ControlInput& in) {
     return Finish(out, stopped ? Twist{} : Brake(from), in.now);
   }
 
-  // Heading error to a point a little ahead on the path.
-  const PathPoint ahead = path_.At(near.s + o.rotate_lookahead_m);
+  // Heading error to a point a little ahead on the path, but not past a sharp corner (the chair
+  // drives to the corner, then turns there).
+  const double corner_ahead = path_.NextCorner(near.s, near.s + o.rotate_lookahead_m, kSharpTurn);
+  const PathPoint ahead = path_.At(std::min(near.s + o.rotate_lookahead_m, corner_ahead));
   const Eigen::Vector2d to_ahead = ahead.point - predicted.translation();
   const double heading =
       to_ahead.norm() > 0.05 ? std::atan2(to_ahead.y(), to_ahead.x()) : ahead.yaw;
   const double heading_error = NormalizeAngle(heading - predicted.yaw());
   if (mode_ == Mode::kFollow && std::abs(heading_error) > o.rotate_in_place_angle) {
     mode_ = Mode::kTurnToPath;
+    turn_done_angle_ = o.rotate_done_angle;
   }
+  // At a sharp corner: square up to the way on (the direction just past the corner) before
+  // driving it.
+  const double corner_at = path_.NextCorner(near.s, near.s + o.corner_reach_m, kSharpTurn);
+  if (mode_ == Mode::kFollow && corner_at < near.s + o.corner_reach_m &&
+      corner_at < path_.length() - 1e-6) {
+    const double way_on = path_.At(corner_at + kCornerSpan).yaw;
+    if (std::abs(NormalizeAngle(way_on - predicted.yaw())) > o.corner_align_angle) {
+      mode_ = Mode::kTurnToPath;
+      turn_done_angle_ = o.corner_align_angle;
+      corner_yaw_ = way_on;
+    }
+  }
+  const double turn_error =
+      corner_yaw_ ? NormalizeAngle(*corner_yaw_ - predicted.yaw()) : heading_error;
   // Leave the turn once nearly aligned and no longer turning fast, so the sampler starts calm.
-  if (mode_ == Mode::kTurnToPath && std::abs(heading_error) < o.rotate_done_angle &&
+  if (mode_ == Mode::kTurnToPath && std::abs(turn_error) < turn_done_angle_ &&
       std::abs(from.angular) <= 2 * o.max_angular_accel * o.control_period_s + 1e-9) {
     mode_ = Mode::kFollow;
+    corner_yaw_.reset();
   }
   if (mode_ == Mode::kTurnToPath) {
-    if (auto turn = TurnOnTheSpot(predicted, from, heading_error)) {
+    if (auto turn = TurnOnTheSpot(predicted, from, turn_error)) {
       return Finish(out, *turn, in.now);
     }
     mode_ = Mode::kFollow;  // no room to turn here: let the sampler find an arc
+    corner_yaw_.reset();
   }
 
   // Approach the goal, and any obstacle on the path, no faster than sqrt(2 a d), with half the

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "nav/core/moving_obstacle.h"
 #include "nav/core/options.h"
 #include "nav/core/pose2.h"
 #include "nav/core/status.h"
@@ -37,21 +38,25 @@ struct LocalControllerOptions {
   double rotate_in_place_angle = 1.0;  // heading error that makes the chair turn on the spot, rad
   double rotate_done_angle = 0.3;      // ...until the error is below this, rad
   double rotate_lookahead_m = 0.6;     // the heading error is measured to this point ahead, m
-  double footprint_padding = 0.05;     // margin around the chair for rejecting rollouts, m
-  double comfort_clearance = 0.3;      // closer than this to an obstacle costs, m
-  double min_approach_speed = 0.05;    // the goal approach never slows below this, m/s
-  double min_turn_rate = 0.1;          // turning on the spot never slows below this, rad/s
-  double path_weight = 1.0;            // per m of the rollout's end from the path
-  double carrot_weight = 1.0;          // per m of the rollout's end from the carrot
-  double heading_weight = 0.4;         // per rad of the end's heading against the path
-  double obstacle_weight = 0.6;        // at zero clearance (quadratic up to comfort_clearance)
-  double speed_weight = 0.2;           // for standing still instead of driving at max_speed
-  double smoothness_weight = 0.01;     // per full window of yaw rate change
-  double path_check_m = 3.0;           // the path this far ahead is checked for obstacles on it, m
-  double blocked_margin_m = 0.3;       // stop this far (along the path) before an obstacle on it, m
-  double stall_time_s = 2.0;           // standing still this long short of the goal is blocked, s
-  bool unknown_is_obstacle = false;    // unknown cells reject rollouts (off: the camera's blind
-                                       // spots behind and beside the chair are unknown)
+  // At a sharp corner of the path (the start of a straight run through a doorway) the chair
+  // stops and turns on the spot until square to the way on, within corner_align_angle.
+  double corner_reach_m = 0.12;      // a corner this close ahead (along the path) is reached, m
+  double corner_align_angle = 0.06;  // rad
+  double footprint_padding = 0.05;   // margin around the chair for rejecting rollouts, m
+  double comfort_clearance = 0.3;    // closer than this to an obstacle costs, m
+  double min_approach_speed = 0.05;  // the goal approach never slows below this, m/s
+  double min_turn_rate = 0.1;        // turning on the spot never slows below this, rad/s
+  double path_weight = 1.0;          // per m of the rollout's end from the path
+  double carrot_weight = 1.0;        // per m of the rollout's end from the carrot
+  double heading_weight = 0.4;       // per rad of the end's heading against the path
+  double obstacle_weight = 0.6;      // at zero clearance (quadratic up to comfort_clearance)
+  double speed_weight = 0.2;         // for standing still instead of driving at max_speed
+  double smoothness_weight = 0.01;   // per full window of yaw rate change
+  double path_check_m = 3.0;         // the path this far ahead is checked for obstacles on it, m
+  double blocked_margin_m = 0.3;     // stop this far (along the path) before an obstacle on it, m
+  double stall_time_s = 2.0;         // standing still this long short of the goal is blocked, s
+  bool unknown_is_obstacle = false;  // unknown cells reject rollouts (off: the camera's blind
+                                     // spots behind and beside the chair are unknown)
 
   template <class V>
   void VisitFields(V& v) {
@@ -75,6 +80,11 @@ struct LocalControllerOptions {
             "heading error that makes the chair turn on the spot, rad", Range{0.2, 3.2});
     v.Field("rotate_done_angle", rotate_done_angle, "heading error that ends turning on the spot",
             Range{0.05, 3.0});
+    v.Field("corner_reach_m", corner_reach_m, "a sharp path corner this close is reached, m",
+            Range{0.0, 1.0});
+    v.Field("corner_align_angle", corner_align_angle,
+            "at a corner, turning on the spot ends within this of the way on, rad",
+            Range{0.01, 1.0});
     v.Field("rotate_lookahead_m", rotate_lookahead_m, "distance of the heading reference, m",
             Range{0.1, 3.0});
     v.Field("footprint_padding", footprint_padding, "rollout rejection margin, m", Range{0.0, 0.5});
@@ -115,6 +125,9 @@ struct ControlInput {
   std::optional<Time> pose_stamp;  // when map_T_base was true; nullopt: at `now`
   Twist velocity;                  // measured (odometry); used until commands have been sent
   const costmap::Costmap* local_costmap = nullptr;  // not owned; null: blocked
+  // People and other moving things, predicted along each rollout (the chair keeps out of where
+  // they will be when it gets there).
+  std::vector<MovingObstacle> moving;
 };
 
 struct ControlOutput {
@@ -175,6 +188,8 @@ class LocalController {
   // Rolls `first` out for `duration` s from `start` (with `braking`, slowing down at the
   // limits after the first period); true when the padded footprint stays clear. Returns the
   // smallest clearance estimate (m) and the last pose.
+  // From a moving obstacle's disc to the padded footprint at `pose`, m (≤ 0: touching).
+  double FootprintGap(const Pose2& pose, const Eigen::Vector2d& centre, double radius) const;
   bool RolloutClear(const Pose2& start, const Twist& first, bool braking, double duration,
                     double* clearance, Pose2* end) const;
   bool PoseClear(const Pose2& pose, double* clearance) const;
@@ -202,10 +217,14 @@ class LocalController {
   bool located_ = false;   // progress_s_ is known (false: search the whole path)
   int still_steps_ = 0;    // consecutive steps commanding zero while following
   Mode mode_ = Mode::kFollow;
+  double turn_done_angle_ = 0.0;  // the heading error that ends the current turn on the spot, rad
+  std::optional<double> corner_yaw_;       // the heading a turn at a path corner ends at, rad
   std::deque<Sent> sent_;                  // recent commands, oldest first
   const costmap::Costmap* map_ = nullptr;  // during Step only
-  costmap::DistanceField distance_;        // of the current Step's costmap (bounded)
-  costmap::Costmap obstacles_;             // scratch: unknown as lethal, when asked
+  const std::vector<MovingObstacle>* moving_ = nullptr;  // during Step only
+  Time rollout_start_{};             // when a rollout's first pose is reached (now + latency)
+  costmap::DistanceField distance_;  // of the current Step's costmap (bounded)
+  costmap::Costmap obstacles_;       // scratch: unknown as lethal, when asked
 };
 
 }  // namespace autochair::nav::planning

@@ -3,9 +3,11 @@
 #include "nav/costmap/costmap_options.h"
 #include "nav/executive/navigator.h"
 #include "nav/executive/safety_gate.h"
+#include "nav/perception/obstacle_tracker.h"
 #include "nav/planning/global_planner_options.h"
 #include "nav/planning/lane_keeping.h"
 #include "nav/planning/local_controller.h"
+#include "nav/planning/narrow_passage.h"
 #include "server/runtime/localization_options.h"
 
 namespace autochair::server {
@@ -22,6 +24,8 @@ struct NavOptions {
     return o;
   }();
   nav::planning::LaneOptions lane;
+  nav::perception::TrackerOptions tracker;
+  nav::planning::PassageOptions passage;
   nav::planning::LocalControllerOptions controller;
   nav::executive::NavigatorOptions navigator;
   nav::executive::SafetyGateOptions safety;  // limits only: the gate itself is always on
@@ -37,6 +41,8 @@ struct NavOptions {
     v.Section("costmap", costmap, "global and local costmaps and their layers");
     v.Section("planner", planner, "the global planner");
     v.Section("lane", lane, "keeping to one side of wide corridors");
+    v.Section("tracker", tracker, "following people and other moving obstacles");
+    v.Section("passage", passage, "straight, centred runs through doorways and other narrow gaps");
     v.Section("controller", controller, "the local controller");
     v.Section("navigator", navigator, "missions, waiting and recoveries");
     v.Section("safety", safety, "the safety gate's limits (the gate cannot be turned off)");

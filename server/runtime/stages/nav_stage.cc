@@ -5,6 +5,7 @@
 #include "nav/core/angle.h"
 #include "nav/core/log.h"
 #include "nav/executive/safety_gate.h"
+#include "nav/perception/laser_scan.h"
 
 namespace autochair::server {
 namespace {
@@ -18,6 +19,8 @@ constexpr double kPoseExtrapolateS = 0.2;  // a frame this much newer than the p
 // the controller and the safety gate drive on.
 constexpr double kSameAsMapLocalM = 0.15;
 constexpr double kSameAsMapGlobalM = 0.22;
+// A remembered obstacle cell is dropped when the live scan reaches this far beyond it, m.
+constexpr double kSeenFreeMarginM = 0.3;
 
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -29,10 +32,9 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 class NavStage::Planner final : public nav::executive::PlannerPort {
  public:
   Planner(const nav::planning::GlobalPlannerOptions& options,
-          const nav::planning::LaneOptions& lane, const nav::costmap::Footprint& footprint,
-          const nav::costmap::CostmapStack& global)
-      : planner_(options, footprint, global.inflation()),
-        lane_(lane),
+          const nav::planning::LaneOptions& lane, const nav::planning::PassageOptions& passage,
+          const nav::costmap::Footprint& footprint, const nav::costmap::CostmapStack& global)
+      : planner_(options, lane, passage, footprint, global.inflation()),
         footprint_(footprint),
         global_(global) {}
 
@@ -48,12 +50,7 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
     // waited for; a goal in the map's walls is not.
     const bool live_only = result.status.code() == nav::planning::kGoalOccupied && static_map &&
                            !nav::costmap::FootprintInCollision(*static_map, goal, footprint_);
-    if (result.ok()) {
-      result.path.poses = nav::planning::KeepToSide(result.path.poses, global_.costmap(),
-                                                    footprint_, global_.inflation(), lane_);
-    }
     plan_ms = MsSince(t0);
-    ++plans;
     return {result.status, std::move(result.path.poses), live_only};
   }
 
@@ -63,8 +60,7 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
   std::int64_t plans = 0;
 
  private:
-  nav::planning::GlobalPlanner planner_;
-  nav::planning::LaneOptions lane_;
+  nav::planning::RoutePlanner planner_;
   nav::costmap::Footprint footprint_;
   const nav::costmap::CostmapStack& global_;
 };
@@ -86,6 +82,7 @@ class NavStage::Follower final : public nav::executive::FollowerPort {
     in.pose_stamp = pose_stamp;
     in.velocity = velocity;
     in.local_costmap = &local_.costmap();
+    in.moving = moving;
     const auto t0 = std::chrono::steady_clock::now();
     last = controller_.Step(in);
     control_ms = MsSince(t0);
@@ -103,6 +100,7 @@ class NavStage::Follower final : public nav::executive::FollowerPort {
   void RecordSent(const nav::Twist& sent) { controller_.RecordSent(sent); }
 
   std::optional<nav::Time> pose_stamp;
+  std::vector<nav::MovingObstacle> moving;  // the tracker's, this tick
   nav::planning::ControlOutput last;
   double control_ms = 0.0;
 
@@ -116,11 +114,14 @@ NavStage::NavStage(const NavOptions& options, const nav::ChairModel& chair,
     : options_(options),
       chair_(chair),
       footprint_(nav::costmap::Footprint::FromChair(chair)),
+      tracker_(options.tracker),
       global_(nav::costmap::CostmapStack::Global(options.costmap, footprint_)),
       local_(nav::costmap::CostmapStack::Local(options.costmap, footprint_)),
-      planner_(std::make_unique<Planner>(options.planner, options.lane, footprint_, global_)),
+      planner_(std::make_unique<Planner>(options.planner, options.lane, options.passage, footprint_,
+                                         global_)),
       follower_(std::make_unique<Follower>(options.controller, footprint_, local_)),
-      navigator_(options.navigator, *planner_, *follower_) {
+      navigator_(options.navigator, *planner_, *follower_),
+      pose_history_(kPoseHistoryS, kPoseExtrapolateS) {
   if (map) SetMap(std::move(*map));
 }
 
@@ -185,29 +186,15 @@ double NavStage::MapDistance(const Eigen::Vector2d& p) const {
 }
 
 std::optional<nav::Pose2> NavStage::PoseAt(nav::Time stamp) const {
-  if (pose_history_.empty()) return std::nullopt;
-  const auto& newest = pose_history_.back();
-  if (stamp >= newest.stamp) {
-    if (nav::ToSeconds(stamp - newest.stamp) > kPoseExtrapolateS) return std::nullopt;
-    return newest.value;
-  }
-  for (std::size_t i = pose_history_.size() - 1; i > 0; --i) {
-    const auto& a = pose_history_[i - 1];
-    const auto& b = pose_history_[i];
-    if (stamp < a.stamp) continue;
-    const double span = nav::ToSeconds(b.stamp - a.stamp);
-    const double f = span > 0 ? nav::ToSeconds(stamp - a.stamp) / span : 1.0;
-    const nav::Pose2 delta = nav::Pose2::Between(a.value, b.value);
-    return a.value * nav::Pose2(f * delta.x(), f * delta.y(), f * delta.yaw());
-  }
-  return std::nullopt;  // older than the history: too old to place
+  return pose_history_.At(stamp);
 }
 
 void NavStage::FeedPerception(const RuntimeState& state) {
   if (state.perception && state.perception != last_perception_) {
     last_perception_ = state.perception;
     const nav::perception::PerceptionFrame& frame = *state.perception;
-    if (const auto pose = PoseAt(frame.stamp)) {
+    scan_pose_ = PoseAt(frame.stamp);
+    if (const auto pose = scan_pose_) {
       nav::costmap::ObstacleObservation local;
       local.stamp = frame.stamp;
       local.origin = pose->translation();
@@ -226,6 +213,8 @@ void NavStage::FeedPerception(const RuntimeState& state) {
         local.points.push_back(*pose * c.cast<double>());
         global.points.push_back(local.points.back());
       }
+      // Points beside the map's walls are the walls; the rest may be people walking.
+      tracker_.Update(frame.stamp, local.points, *pose, frame.scan);
       local_.AddObservation(std::move(local));
       global_.AddObservation(std::move(global));
     }
@@ -236,6 +225,12 @@ void NavStage::FeedPerception(const RuntimeState& state) {
     local.stamp = global.stamp = state.memory_stamp;
     for (const auto& c : state.memory_cells->centres) {
       const Eigen::Vector2d p = state.map_T_odom->value * c.cast<double>();
+      // What the camera sees free right now is free: memory is for what is out of view (and
+      // keeps a stray reading from long ago from closing a doorway).
+      if (scan_pose_ &&
+          nav::perception::ScanSeesPast(last_perception_->scan, *scan_pose_, p, kSeenFreeMarginM)) {
+        continue;
+      }
       const double to_map = MapDistance(p);
       if (to_map >= kSameAsMapLocalM) local.cells.push_back(p);
       if (to_map >= kSameAsMapGlobalM) global.cells.push_back(p);
@@ -249,13 +244,7 @@ void NavStage::Step(const TickContext& tick, RuntimeState& state) {
   std::optional<nav::Pose2> pose;
   if (state.map_T_base && state.map_T_odom) {
     pose = state.map_T_base->value;
-    if (pose_history_.empty() || state.map_T_base->stamp > pose_history_.back().stamp) {
-      pose_history_.push_back(*state.map_T_base);
-    }
-    while (nav::ToSeconds(pose_history_.back().stamp - pose_history_.front().stamp) >
-           kPoseHistoryS) {
-      pose_history_.pop_front();
-    }
+    pose_history_.Add(*state.map_T_base);
   }
   FeedPerception(state);
   if (pose) {
@@ -275,6 +264,7 @@ void NavStage::Step(const TickContext& tick, RuntimeState& state) {
   if (state.odometry) in.velocity = state.odometry->value.velocity;
   in.estop_latched = state.estop_latched;
   in.map_version = (map_ ? map_->version : 0) * 1000003 + zones_version_;
+  follower_->moving = tracker_.Moving();
   follower_->pose_stamp =
       state.map_T_base ? std::optional<nav::Time>(state.map_T_base->stamp) : std::nullopt;
   const nav::Twist request = navigator_.Step(in);

@@ -10,9 +10,12 @@
 #include "nav/costmap/costmap_stack.h"
 #include "nav/costmap/inflation.h"
 #include "nav/executive/navigator.h"
+#include "nav/perception/obstacle_tracker.h"
 #include "nav/planning/global_planner.h"
 #include "nav/planning/local_controller.h"
+#include "nav/planning/route_planner.h"
 #include "server/runtime/nav_options.h"
+#include "server/runtime/pose_history.h"
 #include "server/runtime/stage.h"
 
 namespace autochair::server {
@@ -58,8 +61,9 @@ class NavStage final : public Stage {
   nav::ChairModel chair_;
   nav::costmap::Footprint footprint_;
   std::optional<NavMap> map_;
-  nav::costmap::DistanceField map_field_;  // distances to the map's obstacles (bounded)
-  nav::costmap::Costmap static_inflated_;  // the map alone, inflated: is a goal in its walls?
+  nav::perception::ObstacleTracker tracker_;  // people walking, from the local points
+  nav::costmap::DistanceField map_field_;     // distances to the map's obstacles (bounded)
+  nav::costmap::Costmap static_inflated_;     // the map alone, inflated: is a goal in its walls?
   nav::costmap::CostmapStack global_;
   nav::costmap::CostmapStack local_;
   std::unique_ptr<Planner> planner_;
@@ -67,10 +71,11 @@ class NavStage final : public Stage {
   nav::executive::Navigator navigator_;
 
   std::shared_ptr<const nav::perception::PerceptionFrame> last_perception_;
+  std::optional<nav::Pose2> scan_pose_;  // the chair's map pose when last_perception_ was taken
   std::shared_ptr<const nav::perception::Cells2D> last_memory_;
-  std::deque<nav::Stamped<nav::Pose2>> pose_history_;  // map_T_base by odometry stamp
-  std::uint64_t global_version_ = 0;                   // bumps when the global costmap changed
-  std::uint64_t zones_version_ = 0;                    // bumps when the zones change
+  PoseHistory pose_history_;          // map_T_base by odometry stamp
+  std::uint64_t global_version_ = 0;  // bumps when the global costmap changed
+  std::uint64_t zones_version_ = 0;   // bumps when the zones change
   std::shared_ptr<const nav::costmap::Costmap> global_snapshot_;
   std::deque<nav::executive::NavigatorEvent> events_;
   std::int64_t events_total_ = 0;

@@ -1,6 +1,12 @@
 #include "server/runtime/stages/perception_stage.h"
 
 namespace autochair::server {
+namespace {
+
+constexpr double kOdometryHistoryS = 2.0;       // odometry kept to place older frames, s
+constexpr double kOdometryExtrapolateS = 0.15;  // a frame this much newer still fits, s
+
+}  // namespace
 
 PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& options,
                                  const nav::perception::ObstacleMemoryOptions& memory,
@@ -8,9 +14,12 @@ PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& optio
                                  const nav::CameraMount& mount)
     : pipeline_(options, intrinsics, mount),
       memory_(memory),
-      sensor_origin_base_(mount.base_T_camera().translation().cast<float>()) {}
+      sensor_origin_base_(mount.base_T_camera().translation().cast<float>()),
+      odometry_(kOdometryHistoryS, kOdometryExtrapolateS) {}
 
 void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
+  if (state.odometry)
+    odometry_.Add(nav::MakeStamped(state.odometry->stamp, state.odometry->value.odom_T_base));
   if (!state.frame || state.frame == last_frame_) return;
   last_frame_ = state.frame;
   auto result = pipeline_.Process(*state.frame, tick.now);
@@ -18,9 +27,10 @@ void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
   if (!result.ok()) return;
   auto frame = std::make_shared<const nav::perception::PerceptionFrame>(std::move(result).value());
   state.perception = frame;
-  if (!state.odometry) return;
-  const Eigen::Isometry3f odom_T_base =
-      nav::ToIsometry3(state.odometry->value.odom_T_base).cast<float>();
+  // The memory is in the odometry frame: insert the frame where the chair was when it was taken.
+  const auto odom_T_base_at_capture = odometry_.At(frame->stamp);
+  if (!odom_T_base_at_capture) return;
+  const Eigen::Isometry3f odom_T_base = nav::ToIsometry3(*odom_T_base_at_capture).cast<float>();
   memory_.Insert(frame->cloud, odom_T_base, sensor_origin_base_);
   const auto& o = memory_.options();
   state.memory_cells = std::make_shared<const nav::perception::Cells2D>(

@@ -4,6 +4,7 @@
 
 #include "nav/perception/obstacle_memory.h"
 #include "nav/perception/perception_pipeline.h"
+#include "server/runtime/pose_history.h"
 #include "server/runtime/stage.h"
 
 namespace autochair::server {
@@ -24,6 +25,7 @@ class PerceptionStage final : public Stage {
   nav::perception::PerceptionPipeline pipeline_;
   nav::perception::ObstacleMemory memory_;
   Eigen::Vector3f sensor_origin_base_;
+  PoseHistory odometry_;  // odom_T_base by stamp
   std::shared_ptr<const nav::RgbdFrame> last_frame_;
 };
 

@@ -10,6 +10,7 @@ autochair_gtest(nav_perception_tests unit
   ${CMAKE_CURRENT_LIST_DIR}/bad_input_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/depth_to_cloud_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/laser_scan_test.cc
+  ${CMAKE_CURRENT_LIST_DIR}/obstacle_tracker_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/pipeline_reuse_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/pipeline_timing_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/scene_labelling_test.cc

@@ -5,5 +5,6 @@ autochair_gtest(nav_control_tests unit
   ${CMAKE_CURRENT_LIST_DIR}/local_path_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/local_sim.cc
   ${CMAKE_CURRENT_LIST_DIR}/local_timing_test.cc
+  ${CMAKE_CURRENT_LIST_DIR}/moving_obstacle_test.cc
 )
 target_link_libraries(nav_control_tests PRIVATE nav_control)

@@ -10,5 +10,6 @@ autochair_gtest(nav_planning_global_tests unit
   ${CMAKE_CURRENT_LIST_DIR}/lane_keeping_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/path_smoothing_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/planner_statistics_test.cc
+  ${CMAKE_CURRENT_LIST_DIR}/route_planner_test.cc
 )
 target_link_libraries(nav_planning_global_tests PRIVATE nav_planning planning_test_support)

@@ -1,0 +1,146 @@
+#include "nav/perception/obstacle_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+#include "nav/perception/laser_scan.h"
+
+namespace autochair::nav::perception {
+namespace {
+
+// A track in view but not seen this many frames in a row is gone.
+constexpr int kMaxMisses = 2;
+
+std::int64_t Key(int x, int y) {
+  return (static_cast<std::int64_t>(x) << 32) ^ static_cast<std::uint32_t>(y);
+}
+
+}  // namespace
+
+std::vector<ObstacleTracker::Cluster> ObstacleTracker::Clusters(
+    const std::vector<Eigen::Vector2d>& points) const {
+  // Connected components of the occupied cells of a grid of cluster_gap_m cells.
+  const double cell = options_.cluster_gap_m;
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    if (!points[i].allFinite()) continue;
+    const int x = static_cast<int>(std::floor(points[i].x() / cell));
+    const int y = static_cast<int>(std::floor(points[i].y() / cell));
+    cells[Key(x, y)].push_back(i);
+  }
+  std::vector<Cluster> out;
+  std::unordered_map<std::int64_t, bool> done;
+  std::vector<std::pair<int, int>> stack;
+  for (const auto& [key, first] : cells) {
+    if (done[key]) continue;
+    done[key] = true;
+    const Eigen::Vector2d p0 = points[first.front()];
+    stack.assign(1, {static_cast<int>(std::floor(p0.x() / cell)),
+                     static_cast<int>(std::floor(p0.y() / cell))});
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Vector2d lo = p0, hi = p0;
+    int count = 0;
+    while (!stack.empty()) {
+      const auto [x, y] = stack.back();
+      stack.pop_back();
+      for (int i : cells[Key(x, y)]) {
+        sum += points[i];
+        lo = lo.cwiseMin(points[i]);
+        hi = hi.cwiseMax(points[i]);
+        ++count;
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::int64_t k = Key(x + dx, y + dy);
+          if ((dx == 0 && dy == 0) || !cells.count(k) || done[k]) continue;
+          done[k] = true;
+          stack.emplace_back(x + dx, y + dy);
+        }
+      }
+    }
+    const Eigen::Vector2d extent = hi - lo;
+    if (count < options_.min_cluster_points || extent.maxCoeff() > options_.max_cluster_size_m) {
+      continue;
+    }
+    out.push_back({sum / count, 0.5 * extent.norm()});
+  }
+  return out;
+}
+
+void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& points,
+                             const Pose2& sensor, const LaserScan& scan) {
+  const std::vector<Cluster> clusters = Clusters(points);
+  // Predict every track to this frame.
+  for (Track& t : tracks_) {
+    const double dt = ToSeconds(stamp - t.stamp);
+    if (dt > 0) {
+      t.position += dt * t.velocity;
+      t.stamp = stamp;
+    }
+  }
+  // Greedy nearest-first association within the gate.
+  struct Pair {
+    double d;
+    std::size_t track, cluster;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    for (std::size_t j = 0; j < clusters.size(); ++j) {
+      const double d = (tracks_[i].position - clusters[j].centre).norm();
+      if (d <= options_.gate_m) pairs.push_back({d, i, j});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  std::vector<bool> track_used(tracks_.size(), false), cluster_used(clusters.size(), false);
+  for (const Pair& p : pairs) {
+    if (track_used[p.track] || cluster_used[p.cluster]) continue;
+    track_used[p.track] = cluster_used[p.cluster] = true;
+    Track& t = tracks_[p.track];
+    const Cluster& c = clusters[p.cluster];
+    const double dt = ToSeconds(stamp - t.last_seen);
+    const Eigen::Vector2d residual = c.centre - t.position;
+    t.position += options_.position_gain * residual;
+    if (dt > 1e-3) t.velocity += (options_.velocity_gain / dt) * residual;
+    const double speed = t.velocity.norm();
+    if (speed > options_.max_speed) t.velocity *= options_.max_speed / speed;
+    t.radius = std::max(options_.min_radius_m,
+                        0.7 * t.radius + 0.3 * (c.radius + options_.radius_margin_m));
+    t.last_seen = stamp;
+    ++t.updates;
+    t.misses = 0;
+  }
+  // Tracks not seen: kept while out of view (predicted on), dropped when they should show.
+  std::vector<Track> kept;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    Track& t = tracks_[i];
+    if (!track_used[i]) {
+      if (ScanSeesPast(scan, sensor, t.position, options_.view_margin_m)) ++t.misses;
+      if (t.misses >= kMaxMisses || ToSeconds(stamp - t.last_seen) > options_.coast_s) continue;
+    }
+    kept.push_back(t);
+  }
+  tracks_ = std::move(kept);
+  for (std::size_t j = 0; j < clusters.size(); ++j) {
+    if (cluster_used[j]) continue;
+    Track t;
+    t.id = next_id_++;
+    t.position = clusters[j].centre;
+    t.radius = std::max(options_.min_radius_m, clusters[j].radius + options_.radius_margin_m);
+    t.stamp = t.last_seen = stamp;
+    t.updates = 1;
+    tracks_.push_back(t);
+  }
+}
+
+std::vector<MovingObstacle> ObstacleTracker::Moving() const {
+  std::vector<MovingObstacle> out;
+  for (const Track& t : tracks_) {
+    if (t.updates < options_.confirm_updates || t.velocity.norm() < options_.moving_speed) continue;
+    out.push_back({t.position, t.velocity, t.radius, t.stamp});
+  }
+  return out;
+}
+
+}  // namespace autochair::nav::perception

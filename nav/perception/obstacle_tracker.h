@@ -1,0 +1,93 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "nav/core/moving_obstacle.h"
+#include "nav/core/options.h"
+#include "nav/core/pose2.h"
+#include "nav/core/time.h"
+#include "nav/perception/perception_types.h"
+
+namespace autochair::nav::perception {
+
+// Following what moves among the 2D obstacles: each frame's points (those the map does not
+// explain) are clustered; clusters of a person's size are matched to tracks by nearest
+// predicted position, and an alpha-beta filter estimates each track's velocity. A track the
+// camera no longer sees (a person walking out of view, behind the chair) is predicted on for
+// coast_s; one that should be in view but is not is dropped.
+struct TrackerOptions {
+  double cluster_gap_m = 0.15;      // points closer than this (grid cells) join one cluster, m
+  int min_cluster_points = 3;       // smaller clusters are noise
+  double max_cluster_size_m = 1.2;  // larger ones are structure (walls, furniture), m
+  double gate_m = 0.7;              // a cluster this close to a track's prediction updates it, m
+  double position_gain = 0.5;       // alpha: how far each update moves the position, 0..1
+  double velocity_gain = 0.25;      // beta: how far each update moves the velocity, 0..1
+  double max_speed = 2.5;           // faster estimates are clamped (nobody runs indoors), m/s
+  double coast_s = 3.0;             // unseen tracks are predicted this long, then dropped, s
+  double moving_speed = 0.3;        // a track this fast is a moving obstacle, m/s
+  int confirm_updates = 4;          // ... once it has been seen this many times
+  double min_radius_m = 0.2;        // a moving obstacle's disc is at least this big, m
+  double radius_margin_m = 0.05;    // added to a cluster's half extent, m
+  double view_margin_m = 0.5;       // in view: this much nearer than the scan's range there, m
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("cluster_gap_m", cluster_gap_m, "points closer than this form one cluster, m",
+            Range{0.02, 1.0});
+    v.Field("min_cluster_points", min_cluster_points, "smallest cluster tracked", Range{1, 1000});
+    v.Field("max_cluster_size_m", max_cluster_size_m, "largest cluster tracked, m",
+            Range{0.1, 5.0});
+    v.Field("gate_m", gate_m, "association distance to a track's prediction, m", Range{0.05, 3});
+    v.Field("position_gain", position_gain, "alpha-beta filter position gain", Range{0.01, 1});
+    v.Field("velocity_gain", velocity_gain, "alpha-beta filter velocity gain", Range{0.0, 1});
+    v.Field("max_speed", max_speed, "fastest tracked speed, m/s", Range{0.1, 10});
+    v.Field("coast_s", coast_s, "unseen tracks are predicted this long, s", Range{0, 30});
+    v.Field("moving_speed", moving_speed, "a track this fast is moving, m/s", Range{0.01, 5});
+    v.Field("confirm_updates", confirm_updates, "updates before a track counts", Range{1, 100});
+    v.Field("min_radius_m", min_radius_m, "smallest moving obstacle disc, m", Range{0.01, 2});
+    v.Field("radius_margin_m", radius_margin_m, "added to a cluster's half extent, m", Range{0, 1});
+    v.Field("view_margin_m", view_margin_m,
+            "a track this far inside the scan's range is in view, m", Range{0, 5});
+  }
+};
+
+struct Track {
+  int id = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // at `stamp`, map frame, m
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // m/s
+  double radius = 0.0;                                 // m
+  Time stamp{};                                        // of the last prediction or update
+  Time last_seen{};                                    // of the last update
+  int updates = 0;
+  int misses = 0;  // frames in which it was in view and not seen
+};
+
+class ObstacleTracker {
+ public:
+  explicit ObstacleTracker(const TrackerOptions& options = {}) : options_(options) {}
+
+  // One frame: `points` are its obstacle points in the map frame (those not explained by the
+  // map); `sensor` the chair's map pose when it was taken and `scan` its scan (in the base
+  // frame), which says where a missing track should have been seen.
+  void Update(Time stamp, const std::vector<Eigen::Vector2d>& points, const Pose2& sensor,
+              const LaserScan& scan);
+
+  // The confirmed tracks moving at least moving_speed, as of their last update or prediction.
+  std::vector<MovingObstacle> Moving() const;
+  const std::vector<Track>& tracks() const { return tracks_; }
+  void Clear() { tracks_.clear(); }
+
+ private:
+  struct Cluster {
+    Eigen::Vector2d centre;
+    double radius;
+  };
+  std::vector<Cluster> Clusters(const std::vector<Eigen::Vector2d>& points) const;
+
+  TrackerOptions options_;
+  std::vector<Track> tracks_;
+  int next_id_ = 1;
+};
+
+}  // namespace autochair::nav::perception
