@@ -78,6 +78,7 @@ add_library(bench_lib STATIC
   bench/nav_suite.cc
   bench/plan_suite.cc
   bench/sim_suite.cc
+  bench/server_suite.cc
 )
 target_link_libraries(bench_lib PUBLIC server_core nav_perception nav_perception_memory
                                         nav_perception_reference perception_sim_support

@@ -54,6 +54,14 @@ nav::Result<nlohmann::json> ParseJsonObject(const Request& request) {
   return body;
 }
 
+nav::Result<nlohmann::json> ParseJsonObject(const Request& request,
+                                            std::initializer_list<const char*> known) {
+  auto body = ParseJsonObject(request);
+  if (!body.ok()) return body;
+  if (auto s = OnlyKeys(*body, known); !s.ok()) return s;
+  return body;
+}
+
 nav::Result<double> NumberField(const nlohmann::json& body, const std::string& key) {
   auto it = body.find(key);
   if (it == body.end()) return BadRequest("missing field '" + key + "'");

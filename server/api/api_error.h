@@ -16,6 +16,9 @@ Response JsonResponse(const Request& request, http::status code, const nlohmann:
 
 // Parses a request body as a JSON object; invalid_json / invalid_argument otherwise.
 nav::Result<nlohmann::json> ParseJsonObject(const Request& request);
+// The same, refusing keys outside `known` (OnlyKeys): the body of a route with fixed fields.
+nav::Result<nlohmann::json> ParseJsonObject(const Request& request,
+                                            std::initializer_list<const char*> known);
 
 // Typed reads of a JSON object's fields: invalid_argument naming the field when it is absent
 // (for the required ones), of the wrong type or not finite.

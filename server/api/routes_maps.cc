@@ -45,9 +45,8 @@ void AddMapRoutes(Router& router, const ApiServer& api) {
               }});
   router.Add({http::verb::post, "/api/v1/maps", Role::kOperator, "Create an empty map (no version)",
               "maps", "MapCreate", "Map", [a](const RouteRequest& r) {
-                auto body = ParseJsonObject(r.http);
+                auto body = ParseJsonObject(r.http, {"name"});
                 if (!body.ok()) return ErrorResponse(r.http, body.status());
-                if (auto s = OnlyKeys(*body, {"name"}); !s.ok()) return ErrorResponse(r.http, s);
                 auto name = StringField(*body, "name");
                 if (!name.ok()) return ErrorResponse(r.http, name.status());
                 auto map = a->store().CreateMap(*name, r.caller.name());
@@ -67,11 +66,8 @@ void AddMapRoutes(Router& router, const ApiServer& api) {
        "Import a ROS map_server map (YAML text and base64 PGM or PNG) as a new map or a new "
        "version of one; runs as a job (202, then GET /api/v1/jobs/{job})",
        "maps", "MapImport", "JobAccepted", [a](const RouteRequest& r) {
-         auto body = ParseJsonObject(r.http);
+         auto body = ParseJsonObject(r.http, {"name", "yaml", "image_base64", "note"});
          if (!body.ok()) return ErrorResponse(r.http, body.status());
-         if (auto s = OnlyKeys(*body, {"name", "yaml", "image_base64", "note"}); !s.ok()) {
-           return ErrorResponse(r.http, s);
-         }
          auto name = StringField(*body, "name");
          auto yaml = StringField(*body, "yaml");
          auto image = StringField(*body, "image_base64");
@@ -146,11 +142,8 @@ void AddMapRoutes(Router& router, const ApiServer& api) {
               "maps", "MapEdit", "MapVersion", [a](const RouteRequest& r) {
                 auto map = IdParam(r, "map");
                 if (!map.ok()) return ErrorResponse(r.http, map.status());
-                auto body = ParseJsonObject(r.http);
+                auto body = ParseJsonObject(r.http, {"parent", "edits", "note"});
                 if (!body.ok()) return ErrorResponse(r.http, body.status());
-                if (auto s = OnlyKeys(*body, {"parent", "edits", "note"}); !s.ok()) {
-                  return ErrorResponse(r.http, s);
-                }
                 if (!body->contains("parent") || !(*body)["parent"].is_number_integer()) {
                   return ErrorResponse(r.http, BadRequest("parent must be a version id"));
                 }

@@ -59,11 +59,8 @@ void AddMotionRoutes(Router& router, const ApiServer& api) {
       {http::verb::post, "/api/v1/goals", Role::kRider,
        "Start a mission: {destination}, {pose} or {waypoints: [...]} (replaces a running one)",
        "goals", "GoalRequest", "Goal", [a](const RouteRequest& r) {
-         auto body = ParseJsonObject(r.http);
+         auto body = ParseJsonObject(r.http, {"destination", "pose", "waypoints"});
          if (!body.ok()) return ErrorResponse(r.http, body.status());
-         if (auto s = OnlyKeys(*body, {"destination", "pose", "waypoints"}); !s.ok()) {
-           return ErrorResponse(r.http, s);
-         }
          GoalCommand cmd;
          cmd.source = r.caller.name();
          if (body->contains("waypoints")) {
@@ -156,9 +153,8 @@ void AddMotionRoutes(Router& router, const ApiServer& api) {
       {http::verb::put, "/api/v1/mode", Role::kOperator,
        "Set the mode: idle, localization (mapping: 501 until SLAM lands)", "motion", "ModeRequest",
        "", [a](const RouteRequest& r) {
-         auto body = ParseJsonObject(r.http);
+         auto body = ParseJsonObject(r.http, {"mode"});
          if (!body.ok()) return ErrorResponse(r.http, body.status());
-         if (auto s = OnlyKeys(*body, {"mode"}); !s.ok()) return ErrorResponse(r.http, s);
          auto mode = StringField(*body, "mode");
          if (!mode.ok()) return ErrorResponse(r.http, mode.status());
          if (*mode == "mapping") {
@@ -181,11 +177,8 @@ void AddMotionRoutes(Router& router, const ApiServer& api) {
   router.Add({http::verb::post, "/api/v1/initial_pose", Role::kOperator,
               "Tell the localization where the chair is ({x, y, yaw}, map frame)", "motion", "Pose",
               "", [a](const RouteRequest& r) {
-                auto body = ParseJsonObject(r.http);
+                auto body = ParseJsonObject(r.http, {"x", "y", "yaw"});
                 if (!body.ok()) return ErrorResponse(r.http, body.status());
-                if (auto s = OnlyKeys(*body, {"x", "y", "yaw"}); !s.ok()) {
-                  return ErrorResponse(r.http, s);
-                }
                 auto pose = PoseFromJson(nlohmann::json{{"pose", *body}}, "pose");
                 if (!pose.ok()) return ErrorResponse(r.http, pose.status());
                 InitialPoseCommand cmd;
@@ -208,11 +201,8 @@ void AddMotionRoutes(Router& router, const ApiServer& api) {
        "Drive by hand for guided mapping: {linear, angular}; a dead-man stream (send at least "
        "every 300 ms or the chair stops); passes the safety gate",
        "motion", "Teleop", "", [a](const RouteRequest& r) {
-         auto body = ParseJsonObject(r.http);
+         auto body = ParseJsonObject(r.http, {"linear", "angular"});
          if (!body.ok()) return ErrorResponse(r.http, body.status());
-         if (auto s = OnlyKeys(*body, {"linear", "angular"}); !s.ok()) {
-           return ErrorResponse(r.http, s);
-         }
          auto linear = NumberField(*body, "linear");
          auto angular = NumberField(*body, "angular");
          if (!linear.ok()) return ErrorResponse(r.http, linear.status());

@@ -23,9 +23,8 @@ nav::Result<nav::Pose2> PoseFrom(const nlohmann::json& j, const std::string& key
 
 nav::Result<maps::DestinationRecord> DestinationFrom(const RouteRequest& r, std::int64_t map,
                                                      std::int64_t id) {
-  auto body = ParseJsonObject(r.http);
+  auto body = ParseJsonObject(r.http, {"name", "pose"});
   if (!body.ok()) return body.status();
-  if (auto s = OnlyKeys(*body, {"name", "pose"}); !s.ok()) return s;
   auto name = StringField(*body, "name");
   if (!name.ok()) return name.status();
   auto pose = PoseFrom(*body, "pose");
@@ -34,9 +33,8 @@ nav::Result<maps::DestinationRecord> DestinationFrom(const RouteRequest& r, std:
 }
 
 nav::Result<maps::ZoneRecord> ZoneFrom(const RouteRequest& r, std::int64_t map, std::int64_t id) {
-  auto body = ParseJsonObject(r.http);
+  auto body = ParseJsonObject(r.http, {"name", "kind", "speed_limit", "polygon"});
   if (!body.ok()) return body.status();
-  if (auto s = OnlyKeys(*body, {"name", "kind", "speed_limit", "polygon"}); !s.ok()) return s;
   auto name = StringField(*body, "name");
   if (!name.ok()) return name.status();
   auto kind = StringField(*body, "kind");

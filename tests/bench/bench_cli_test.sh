@@ -53,6 +53,19 @@ PY
 else
   echo "skipping the plan suite: no shared maps at $maps_dir"
 fi
+"$bin" server --seconds 1 --seed 5 --json "$work/server.json" > /dev/null || fail "server suite failed"
+python3 - "$work/server.json" <<'PY' || fail "server report lacks its metrics"
+import json, sys
+r = json.load(open(sys.argv[1]))
+m = r["metrics"]
+assert set(m) == {"livez_rps", "status_p99_ms", "ws_clients", "ws_latency_p99_ms", "rss_mb"}, m
+assert 0 <= m["ws_clients"] <= 50 and m["rss_mb"] > 0, m
+phases = {c["phase"]: c for c in r["cases"]}
+assert set(phases) == {"livez", "status", "ws", "memory"}, phases
+# The bench lifts the rate limiter: every answer is a 200.
+assert phases["livez"]["non_200"] == 0 and phases["status"]["non_200"] == 0, phases
+PY
+"$bin" server --seconds 0 2>/dev/null && fail "server suite accepted --seconds 0"
 "$bin" plan --pairs 5 2>/dev/null && fail "plan without --map accepted"
 "$bin" plan --map /nonexistent/map.yaml 2>/dev/null && fail "missing map accepted"
 "$bin" sim --world no-such-world 2>/dev/null && fail "unknown world accepted"

@@ -37,7 +37,7 @@ nav::Result<double> BenchContext::GetNumber(const std::string& key, double fallb
 
 const std::vector<SuiteInfo>& AllSuites() {
   static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite(), PerceptionSuite(),
-                                                PlanSuite(), NavSuite()};
+                                                PlanSuite(),    NavSuite(), ServerSuite()};
   return suites;
 }
 

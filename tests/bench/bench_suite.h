@@ -64,5 +64,6 @@ SuiteInfo SimSuite();
 SuiteInfo PerceptionSuite();
 SuiteInfo PlanSuite();
 SuiteInfo NavSuite();
+SuiteInfo ServerSuite();
 
 }  // namespace autochair::bench

@@ -207,10 +207,12 @@ TEST_F(ApiLoopbackTest, ASlowClientLosesOldTelemetryNotTheServer) {
   // Never read while thousands of messages are offered: the socket buffers fill, then the
   // queue (8 here) drops the oldest.
   const double before = api_->metrics().Get("autochair_ws_dropped_messages_total", {});
-  PublishTicks(3000);
+  // Paced, so the hub broadcasts each tick rather than coalescing a burst into one (how fast
+  // the socket buffers fill then depends on nothing but the bytes sent).
   for (int i = 0;
-       i < 200 && api_->metrics().Get("autochair_ws_dropped_messages_total", {}) == before; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+       i < 20000 && api_->metrics().Get("autochair_ws_dropped_messages_total", {}) == before; ++i) {
+    PublishTicks(1);
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   EXPECT_GT(api_->metrics().Get("autochair_ws_dropped_messages_total", {}), before);
   // The server still answers, and the client still gets messages once it reads.
