@@ -25,6 +25,7 @@ add_library(server_core STATIC
   http/http_session.cc
   http/http_types.cc
   http/request_handler.cc
+  http/static_site.cc
   runtime/lockstep_runner.cc
   runtime/realtime_runner.cc
   runtime/pose_history.cc

@@ -96,3 +96,11 @@ set_tests_properties(cli.autochaird cli.autochair_bench PROPERTIES LABELS integr
 add_test(NAME lint.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/check_format.sh
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
+
+# Browser tests of web/: Playwright (tests/e2e/node_modules, from deploy/setup) drives Debian's
+# Chromium against autochaird in simulation; screenshots land in build/e2e/. The chair drives in
+# real time, so the suite runs alone.
+add_test(NAME e2e.web COMMAND node --test --test-concurrency=1
+         ${CMAKE_CURRENT_SOURCE_DIR}/e2e/e2e.test.mjs)
+set_tests_properties(e2e.web PROPERTIES LABELS e2e TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT
+  "AUTOCHAIRD=$<TARGET_FILE:autochaird>;E2E_OUT=${CMAKE_BINARY_DIR}/e2e;AUTOCHAIR_SOURCE_DIR=${CMAKE_SOURCE_DIR};AUTOCHAIR_SHARED_DATA_DIR=${CMAKE_SOURCE_DIR}/../shared/data")

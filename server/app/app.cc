@@ -18,6 +18,7 @@
 #include "server/app/data_dir.h"
 #include "server/config/config.h"
 #include "server/http/http_listener.h"
+#include "server/http/static_site.h"
 #include "server/runtime/realtime_runner.h"
 #include "server/runtime/runtime.h"
 #include "server/runtime/stack.h"
@@ -161,7 +162,10 @@ int Serve(const Config& config, const std::string& record_dir) {
 
   api::ApiServer api(ioc, config.server.api, runtime, store, accounts,
                      static_cast<std::size_t>(config.server.http.body_limit_bytes));
-  handler.target = &api;
+  // The browser app, served from memory; every other request goes to the API.
+  const std::optional<StaticSite> site = LoadWebApp(config.server.web_dir);
+  StaticSiteHandler site_handler(site ? &*site : nullptr, api);
+  handler.target = &site_handler;
   if (auto s = api.LoadActiveMap("startup"); !s.ok()) {
     LOG_WARNING("storage") << "active map not loaded: " << s.message();
   }

@@ -23,12 +23,14 @@ struct ServerOptions {
   HttpServerOptions http;
   api::ApiOptions api;
   std::string data_dir = "var";  // folder for the database and recordings (created if absent)
+  std::string web_dir;  // the browser app's folder; empty: found (server/http/static_site.h)
 
   template <class V>
   void VisitFields(V& v) {
     v.Section("http", http, "HTTP/WebSocket listener");
     v.Section("api", api, "REST and WebSocket API: limits, origins, teleop");
     v.Field("data_dir", data_dir, "data folder: database, recordings");
+    v.Field("web_dir", web_dir, "browser app folder (web/); empty: ./web or beside the binary");
   }
 };
 
