@@ -34,6 +34,7 @@ add_library(server_core STATIC
   runtime/stack.cc
   runtime/stages/device_stages.cc
   runtime/stages/localization_stage.cc
+  runtime/stages/door_mission.cc
   runtime/stages/nav_stage.cc
   runtime/stages/perception_stage.cc
   runtime/stages/recorder_stage.cc
@@ -41,7 +42,7 @@ add_library(server_core STATIC
 )
 target_link_libraries(server_core PUBLIC
   nav_core maps hw_sim hw_driver hw_replay hw_serial nav_perception nav_perception_memory
-  nav_costmap nav_planning nav_control nav_safety nav_executive
+  nav_costmap nav_planning nav_control nav_safety nav_executive nav_doors
   nlohmann_json::nlohmann_json Boost::headers Boost::program_options Threads::Threads)
 
 add_executable(autochaird app/main.cc)

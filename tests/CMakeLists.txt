@@ -66,6 +66,8 @@ autochair_gtest(nav_scenario_tests integration server/runtime/nav_scenarios_test
 target_link_libraries(nav_scenario_tests PRIVATE server_core)
 
 autochair_gtest(bench_tests unit bench/bench_suite_test.cc)
+autochair_gtest(door_trial_tests integration bench/door_trials_test.cc)
+target_link_libraries(door_trial_tests PRIVATE bench_lib)
 target_link_libraries(bench_tests PRIVATE bench_lib)
 
 autochair_gtest(lint_tests lint lint/layering_test.cc lint/layering.cc)
@@ -75,6 +77,8 @@ add_library(bench_lib STATIC
   bench/bench_suite.cc
   bench/runtime_suite.cc
   bench/perception_suite.cc
+  bench/door_trials.cc
+  bench/doors_suite.cc
   bench/nav_suite.cc
   bench/plan_suite.cc
   bench/sim_suite.cc

@@ -89,7 +89,14 @@ nav::Result<std::unique_ptr<Simulator>> MakeSimulator(const SimulatorOptions& op
   auto world = LoadWorld(options.world);
   if (!world.ok()) return world.status();
   nav::Pose2 start;
-  if (!options.start.empty()) {
+  if (!options.start_pose.empty()) {
+    if (options.start_pose.size() != 3) {
+      return nav::Status::Error("invalid_config", "sim.start_pose: expected [x, y, yaw], got " +
+                                                      std::to_string(options.start_pose.size()) +
+                                                      " numbers");
+    }
+    start = nav::Pose2(options.start_pose[0], options.start_pose[1], options.start_pose[2]);
+  } else if (!options.start.empty()) {
     bool found = false;
     for (const auto& s : world->starts) {
       if (s.name == options.start) start = s.pose, found = true;

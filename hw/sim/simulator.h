@@ -18,11 +18,12 @@
 namespace autochair::hw::sim {
 
 struct SimulatorOptions {
-  std::string world = "office";  // a bundled world's name, or the path of a world JSON file
-  std::string start;             // name of the world's start pose; empty = the first one
-  int seed = 1;                  // fixes every random draw of the simulator
-  double physics_hz = 100.0;     // dynamics and collision substeps, Hz
-  double camera_hz = 10.0;       // depth frames, Hz (the paper's rate)
+  std::string world = "office";    // a bundled world's name, or the path of a world JSON file
+  std::string start;               // name of the world's start pose; empty = the first one
+  std::vector<double> start_pose;  // [x, y, yaw] (m, m, rad): overrides `start` (door trials)
+  int seed = 1;                    // fixes every random draw of the simulator
+  double physics_hz = 100.0;       // dynamics and collision substeps, Hz
+  double camera_hz = 10.0;         // depth frames, Hz (the paper's rate)
   FactoryControllerOptions controller;
   DepthCameraOptions camera;
 
@@ -30,6 +31,7 @@ struct SimulatorOptions {
   void VisitFields(V& v) {
     v.Field("world", world, "bundled world name or world file path");
     v.Field("start", start, "name of the start pose in the world (empty = first)");
+    v.Field("start_pose", start_pose, "start pose [x, y, yaw] overriding start (empty = by name)");
     v.Field("seed", seed, "random seed of the simulator", nav::Range{0, 2147483647});
     v.Field("physics_hz", physics_hz, "physics substep rate, Hz", nav::Range{20, 2000});
     v.Field("camera_hz", camera_hz, "depth camera frame rate, Hz", nav::Range{1, 60});

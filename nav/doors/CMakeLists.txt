@@ -11,6 +11,8 @@ add_library(nav_doors STATIC
   cloud_prep.cc
   door_detector.cc
   door_edges.cc
+  door_estimate.cc
+  door_path.cc
   door_selection.cc
   door_validation.cc
   double_plane.cc

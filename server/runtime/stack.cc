@@ -36,8 +36,12 @@ nav::Result<std::shared_ptr<Devices>> BuildStack(const Config& config, Runtime& 
       if (!other.ok()) return other.status();
       map_world = &*other;
     }
-    map = NavMap{hw::sim::WorldOccupancyGrid(*map_world, config.chair), 1, {}};
-    for (const auto& goal : map_world->goals) map->destinations.push_back({goal.name, goal.pose});
+    if (config.nav.use_map) {
+      map = NavMap{hw::sim::WorldOccupancyGrid(*map_world, config.chair), 1, {}};
+      for (const auto& goal : map_world->goals) {
+        map->destinations.push_back({goal.name, goal.pose});
+      }
+    }
   }
   runtime.AddStage(
       std::make_unique<LocalizationStage>(*devices, config.nav.localization, map_T_start));

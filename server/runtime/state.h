@@ -17,6 +17,7 @@
 #include "nav/executive/navigator.h"
 #include "nav/perception/obstacle_memory.h"
 #include "nav/perception/perception_types.h"
+#include "server/runtime/stages/door_mission.h"
 
 namespace autochair::server {
 
@@ -47,6 +48,7 @@ struct NavStatus {
   std::int64_t events_total = 0;
   std::shared_ptr<const nav::costmap::Costmap> local_costmap;
   std::shared_ptr<const nav::costmap::Costmap> global_costmap;
+  DoorStatus door;  // the door traversal's, when one ran
 };
 
 // Everything the stack knows, owned by the tick thread. Stages read and write it in order during

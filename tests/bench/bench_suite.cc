@@ -37,7 +37,8 @@ nav::Result<double> BenchContext::GetNumber(const std::string& key, double fallb
 
 const std::vector<SuiteInfo>& AllSuites() {
   static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite(), PerceptionSuite(),
-                                                PlanSuite(),    NavSuite(), ServerSuite()};
+                                                PlanSuite(),    NavSuite(), DoorsSuite(),
+                                                ServerSuite()};
   return suites;
 }
 

@@ -64,6 +64,7 @@ SuiteInfo SimSuite();
 SuiteInfo PerceptionSuite();
 SuiteInfo PlanSuite();
 SuiteInfo NavSuite();
+SuiteInfo DoorsSuite();
 SuiteInfo ServerSuite();
 
 }  // namespace autochair::bench

@@ -39,6 +39,11 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
         global_(global) {}
 
   nav::executive::PlanOutcome Plan(const nav::Pose2& start, const nav::Pose2& goal) override {
+    // Through a door: the straight runs the door mission measured, map or no map.
+    if (door && door->active() && door->has_door()) {
+      ++plans;
+      return {nav::Status::Ok(), door->Path(start), false};
+    }
     if (!has_map) {
       return {nav::Status::Error("no_map", "No map is loaded, so there is no route to plan"),
               {},
@@ -56,6 +61,7 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
 
   bool has_map = false;
   const nav::costmap::Costmap* static_map = nullptr;  // the map alone, inflated
+  const DoorMission* door = nullptr;                  // plans through its door while it drives
   double plan_ms = 0.0;
   std::int64_t plans = 0;
 
@@ -81,7 +87,7 @@ class NavStage::Follower final : public nav::executive::FollowerPort {
     in.map_T_base = map_T_base;
     in.pose_stamp = pose_stamp;
     in.velocity = velocity;
-    in.local_costmap = &local_.costmap();
+    in.local_costmap = costmap ? costmap : &local_.costmap();
     in.moving = moving;
     const auto t0 = std::chrono::steady_clock::now();
     last = controller_.Step(in);
@@ -100,7 +106,8 @@ class NavStage::Follower final : public nav::executive::FollowerPort {
   void RecordSent(const nav::Twist& sent) { controller_.RecordSent(sent); }
 
   std::optional<nav::Time> pose_stamp;
-  std::vector<nav::MovingObstacle> moving;  // the tracker's, this tick
+  std::vector<nav::MovingObstacle> moving;         // the tracker's, this tick
+  const nav::costmap::Costmap* costmap = nullptr;  // this tick's (null: the local stack's)
   nav::planning::ControlOutput last;
   double control_ms = 0.0;
 
@@ -121,7 +128,9 @@ NavStage::NavStage(const NavOptions& options, const nav::ChairModel& chair,
                                          global_)),
       follower_(std::make_unique<Follower>(options.controller, footprint_, local_)),
       navigator_(options.navigator, *planner_, *follower_),
+      door_(options.door, chair),
       pose_history_(kPoseHistoryS, kPoseExtrapolateS) {
+  planner_->door = &door_;
   if (map) SetMap(std::move(*map));
 }
 
@@ -140,6 +149,20 @@ void NavStage::SetMap(NavMap map) {
 }
 
 void NavStage::OnCommand(const Command& command, RuntimeState& state) {
+  if (std::holds_alternative<DoorCommand>(command)) {
+    if (nav::executive::IsActive(navigator_.state())) {
+      navigator_.Cancel(state.now, "Going through the door ahead instead.");
+    }
+    door_.Start(state.now);
+    events_.push_back(
+        {state.now, navigator_.state(), "door_searching", "Looking for the door ahead."});
+    ++events_total_;
+    return;
+  }
+  if (std::holds_alternative<GoalCommand>(command) ||
+      std::holds_alternative<CancelCommand>(command)) {
+    door_.Stop();
+  }
   if (const auto* goal = std::get_if<GoalCommand>(&command)) {
     std::vector<nav::executive::NavGoal> goals;
     for (const GoalSpec& spec : goal->goals) {
@@ -213,6 +236,7 @@ void NavStage::FeedPerception(const RuntimeState& state) {
         local.points.push_back(*pose * c.cast<double>());
         global.points.push_back(local.points.back());
       }
+      if (door_.active()) door_.OnFrame(frame, *pose);
       // Points beside the map's walls are the walls; the rest may be people walking.
       tracker_.Update(frame.stamp, local.points, *pose, frame.scan);
       local_.AddObservation(std::move(local));
@@ -265,9 +289,32 @@ void NavStage::Step(const TickContext& tick, RuntimeState& state) {
   in.estop_latched = state.estop_latched;
   in.map_version = (map_ ? map_->version : 0) * 1000003 + zones_version_;
   follower_->moving = tracker_.Moving();
+  // Through a measured door, the edge noise of its frame is not an obstacle (it would close a
+  // 0.81 m door to less than the chair): the controller and the gate see the corrected copy.
+  const nav::costmap::Costmap* local_map = &local_.costmap();
+  if (door_.active() && door_.has_door()) {
+    door_costmap_ = local_.costmap();
+    door_.ClearEdgeNoise(door_costmap_);
+    local_map = &door_costmap_;
+  }
+  follower_->costmap = local_map;
   follower_->pose_stamp =
       state.map_T_base ? std::optional<nav::Time>(state.map_T_base->stamp) : std::nullopt;
-  const nav::Twist request = navigator_.Step(in);
+  DoorMission::Step door = door_.Tick(tick.now, pose, navigator_.state(), navigator_.failure());
+  if (door.start) {
+    if (nav::Status s = navigator_.Start({*door.start}, tick.now); !s.ok()) {
+      door.events.push_back({tick.now, navigator_.state(), s.code(), s.message()});
+    }
+  }
+  if (door.cancel && nav::executive::IsActive(navigator_.state())) {
+    navigator_.Cancel(tick.now, door.events.empty() ? "" : door.events.back().message);
+  }
+  for (auto& e : door.events) {
+    events_.push_back(std::move(e));
+    ++events_total_;
+  }
+  nav::Twist request = navigator_.Step(in);
+  if (door.twist && !nav::executive::IsActive(navigator_.state())) request = *door.twist;
 
   // The safety gate, always.
   nav::executive::SafetyInput gate;
@@ -280,7 +327,7 @@ void NavStage::Step(const TickContext& tick, RuntimeState& state) {
   gate.velocity = in.velocity;
   if (pose) {
     gate.map_T_base = *pose;
-    gate.local_costmap = &local_.costmap();
+    gate.local_costmap = local_map;
     gate.zone_speed_limit = local_.SpeedLimitAt(pose->translation());
   }
   gate.footprint = footprint_;
@@ -316,6 +363,7 @@ void NavStage::Publish(const TickContext& tick, RuntimeState& state) {
   s.events_total = events_total_;
   s.local_costmap = std::make_shared<const nav::costmap::Costmap>(local_.costmap());
   s.global_costmap = global_snapshot_;
+  s.door = door_.status();
 }
 
 }  // namespace autochair::server

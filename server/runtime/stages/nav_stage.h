@@ -17,6 +17,7 @@
 #include "server/runtime/nav_options.h"
 #include "server/runtime/pose_history.h"
 #include "server/runtime/stage.h"
+#include "server/runtime/stages/door_mission.h"
 
 namespace autochair::server {
 
@@ -69,6 +70,8 @@ class NavStage final : public Stage {
   std::unique_ptr<Planner> planner_;
   std::unique_ptr<Follower> follower_;
   nav::executive::Navigator navigator_;
+  DoorMission door_;                    // "go through the door ahead"
+  nav::costmap::Costmap door_costmap_;  // the local costmap with the door frame's noise cleared
 
   std::shared_ptr<const nav::perception::PerceptionFrame> last_perception_;
   std::optional<nav::Pose2> scan_pose_;  // the chair's map pose when last_perception_ was taken

@@ -6,7 +6,9 @@ autochair_gtest(nav_doors_tests unit
   ${CMAKE_CURRENT_SOURCE_DIR}/door_cloud_generator_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_detector_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_edges_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/door_estimate_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_options_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/door_path_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_selection_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_timing_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_validation_test.cc

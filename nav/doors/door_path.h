@@ -1,0 +1,40 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "nav/core/options.h"
+#include "nav/core/pose2.h"
+
+namespace autochair::nav::doors {
+
+// How a traversal drives through an opening: straight and centred along its axis from
+// approach_m before the opening to exit_m beyond it (the paper: goals up to, through and
+// beyond the centre, perpendicular to it; one goal at the midpoint failed in tight doors).
+struct DoorPathOptions {
+  double approach_m = 1.0;      // straight run before the opening's line, m
+  double min_approach_m = 0.6;  // ... at least, when the chair starts nearer, m
+  double exit_m = 1.2;          // straight run beyond it, where the chair stops, m
+  double on_line_m = 0.12;      // the chair is on the run within this of its line, m
+  double on_line_rad = 0.35;    // ... and this of its heading, rad
+  double spacing_m = 0.05;      // between path poses, m
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("approach_m", approach_m, "straight run before the opening, m", Range{0.2, 5});
+    v.Field("min_approach_m", min_approach_m, "shortest straight run before it, m", Range{0.1, 5});
+    v.Field("exit_m", exit_m, "straight run beyond the opening, where the chair stops, m",
+            Range{0.5, 5});
+    v.Field("on_line_m", on_line_m, "on the run within this of its line, m", Range{0.01, 1});
+    v.Field("on_line_rad", on_line_rad, "... and this of its heading, rad", Range{0.01, 1.5});
+    v.Field("spacing_m", spacing_m, "between path poses, m", Range{0.01, 0.5});
+  }
+};
+
+// The path from `start` through the opening at `centre` along `axis` (unit, the way through):
+// to the start of the straight run (unless the chair is on it already), then straight through
+// to the exit, every pose heading along its segment and the exit along the axis.
+std::vector<Pose2> DoorPath(const Pose2& start, const Eigen::Vector2d& centre,
+                            const Eigen::Vector2d& axis, const DoorPathOptions& options = {});
+
+}  // namespace autochair::nav::doors

@@ -1,0 +1,61 @@
+#include "nav/doors/door_path.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace autochair::nav::doors {
+namespace {
+
+const Eigen::Vector2d kCentre(0.0, 0.0);
+const Eigen::Vector2d kAxis(0.0, 1.0);  // through the door toward +y
+
+// Poses on the straight run (within approach before and exit beyond) are on the axis, heading
+// along it.
+void ExpectStraightRun(const std::vector<Pose2>& path, double from_along) {
+  int on_run = 0;
+  for (const Pose2& p : path) {
+    if (p.y() < from_along + 0.01) continue;
+    ++on_run;
+    EXPECT_NEAR(p.x(), 0.0, 1e-6) << p;
+    EXPECT_NEAR(std::remainder(p.yaw() - M_PI / 2, 2 * M_PI), 0.0, 1e-6) << p;
+  }
+  EXPECT_GT(on_run, 10);
+}
+
+TEST(DoorPathTest, OffTheLineItGoesToTheRunStartThenStraightThrough) {
+  const DoorPathOptions o;
+  const auto path = DoorPath(Pose2(0.7, -2.5, 1.2), kCentre, kAxis, o);
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.front(), Pose2(0.7, -2.5, 1.2));
+  EXPECT_NEAR(path.back().y(), o.exit_m, 1e-9);
+  ExpectStraightRun(path, -o.approach_m);
+}
+
+TEST(DoorPathTest, OnTheLineItDrivesStraightOn) {
+  const auto path = DoorPath(Pose2(0.05, -1.5, M_PI / 2 + 0.1), kCentre, kAxis);
+  // No detour to the run's start: every pose is further along than the one before.
+  for (std::size_t i = 1; i < path.size(); ++i) EXPECT_GT(path[i].y(), path[i - 1].y() - 1e-9);
+}
+
+TEST(DoorPathTest, NearTheDoorAndBesideItStepsOntoTheLineFirst) {
+  const DoorPathOptions o;
+  const auto path = DoorPath(Pose2(0.6, -0.8, M_PI / 2), kCentre, kAxis, o);
+  // The run starts no nearer than min_approach_m.
+  ExpectStraightRun(path, -o.min_approach_m);
+  bool reached_line = false;
+  for (const Pose2& p : path) reached_line |= std::abs(p.x()) < 1e-6 && p.y() <= -0.6 + 1e-6;
+  EXPECT_TRUE(reached_line);
+}
+
+TEST(DoorPathTest, PosesAreDenseAndEndSquareToTheDoor) {
+  const DoorPathOptions o;
+  const auto path = DoorPath(Pose2(-1.0, -3.0, 0.0), kCentre, kAxis, o);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    EXPECT_LE((path[i].translation() - path[i - 1].translation()).norm(), o.spacing_m + 1e-9);
+  }
+  EXPECT_NEAR(path.back().yaw(), M_PI / 2, 1e-9);
+}
+
+}  // namespace
+}  // namespace autochair::nav::doors
