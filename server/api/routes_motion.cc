@@ -190,11 +190,17 @@ void AddMotionRoutes(Router& router, const ApiServer& api) {
                                           "does not use it yet"}});
               }});
   router.Add({http::verb::post, "/api/v1/door/traverse", Role::kRider,
-              "Go through the door ahead (501 until door traversal lands)", "motion", "", "",
-              [](const RouteRequest& r) {
-                return ErrorResponse(r.http,
-                                     nav::Status::Error("not_implemented",
-                                                        "door traversal is not in this build yet"));
+              "Go through the door ahead: find it, line up, drive through, stop beyond", "motion",
+              "", "", [a](const RouteRequest& r) {
+                if (a->runtime().snapshot()->state.estop_latched) {
+                  return ErrorResponse(
+                      r.http,
+                      nav::Status::Error("estop_latched", "the e-stop is latched; resume first"));
+                }
+                if (auto s = a->Post(DoorCommand{r.caller.name()}); !s.ok()) {
+                  return ErrorResponse(r.http, s);
+                }
+                return Accepted(r.http);
               }});
   router.Add(
       {http::verb::post, "/api/v1/teleop", Role::kOperator,

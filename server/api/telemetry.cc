@@ -151,9 +151,19 @@ nlohmann::json ScanMessage(const Snapshot& snapshot) {
 
 nlohmann::json DoorMessage(const Snapshot& snapshot) {
   nlohmann::json j = Envelope(snapshot);
-  // Door detection is not in the stack yet: say so rather than invent a state.
-  j["available"] = false;
-  j["door"] = nullptr;
+  const DoorStatus& d = snapshot.state.nav.door;
+  j["available"] = true;
+  j["phase"] = d.phase;
+  j["failure"] = d.failure;
+  if (d.found) {
+    j["door"] = {{"left", {d.left.x(), d.left.y()}},
+                 {"right", {d.right.x(), d.right.y()}},
+                 {"width_m", d.width_m},
+                 {"confidence", d.confidence},
+                 {"sightings", d.sightings}};
+  } else {
+    j["door"] = nullptr;
+  }
   return j;
 }
 

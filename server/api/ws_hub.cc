@@ -340,7 +340,13 @@ void WsHub::Broadcast() {
     last_goal_ = goal_key.dump();
     frames["goal"] = {TextFrame("goal", goal)};
   }
-  if (!prev) frames["door"] = {TextFrame("door", DoorMessage(*snap))};
+  const auto& door = s.nav.door;
+  const std::string door_key =
+      door.phase + "/" + std::to_string(door.sightings) + "/" + std::to_string(door.found);
+  if (!prev || door_key != last_door_) {
+    last_door_ = door_key;
+    frames["door"] = {TextFrame("door", DoorMessage(*snap))};
+  }
   if (s.nav.events_total != events_sent_) {
     frames["events"] = {TextFrame("events", EventsMessage(*snap, events_sent_))};
     events_sent_ = s.nav.events_total;

@@ -78,6 +78,7 @@ class WsHub : public std::enable_shared_from_this<WsHub> {
   MapTiler tiler_;
   std::int64_t events_sent_ = 0;
   std::string last_goal_;
+  std::string last_door_;  // phase/sightings/found of the last door message
 };
 
 // Serializes a server message: {"op", "id", "topic", "msg"} (id and topic omitted when empty).

@@ -234,7 +234,8 @@ TEST_F(ApiHandlerTest, MotionCommandsReachTheRuntime) {
             "conflict");
   EXPECT_EQ(ErrorCode(Call(verb::put, "/api/v1/mode", operator_, R"({"mode":"mapping"})")),
             "not_implemented");
-  EXPECT_EQ(ErrorCode(Call(verb::post, "/api/v1/door/traverse", rider_)), "not_implemented");
+  EXPECT_EQ(Call(verb::post, "/api/v1/door/traverse", rider_).result(), http::status::accepted);
+  EXPECT_EQ(Call(verb::post, "/api/v1/door/traverse", viewer_).result(), http::status::forbidden);
   EXPECT_EQ(
       Call(verb::post, "/api/v1/initial_pose", operator_, R"({"x":1,"y":2,"yaw":0.5})").result(),
       http::status::accepted);
