@@ -211,7 +211,7 @@ async function main() {
       else if (topic === 'scan') { state.scan = msg.scan; view.redraw(); }
       else if (topic === 'door') {
         $('#door').textContent = msg.available
-          ? (msg.door ? `door ahead, ${msg.door.width.toFixed(2)} m wide` : 'no door ahead')
+          ? (msg.door ? `door ${msg.phase}, ${msg.door.width_m.toFixed(2)} m wide` : `no door (${msg.phase})`)
           : 'not available yet: door detection is not in this version';
       }
     },

@@ -159,6 +159,23 @@ $('#door').addEventListener('click', async () => {
   }
 });
 
+// The door traversal's state in plain words for the rider.
+function doorWords(msg) {
+  const width = msg.door ? ` (${msg.door.width_m.toFixed(2)} m wide)` : '';
+  switch (msg.phase) {
+    case 'searching': return 'Looking for the door ahead…';
+    case 'aligning': return `Door found${width}: lining up to go straight through.`;
+    case 'passing': return `Going through the door${width}.`;
+    case 'passed': return 'Through the door.';
+    case 'cancelled': return 'Door traversal stopped.';
+    case 'failed':
+      if (msg.failure === 'door_too_narrow') return `This door is too narrow for the chair${width}.`;
+      if (msg.failure === 'door_lost') return 'No door found ahead. Face the door and try again.';
+      return "Couldn't get through the door: the way is blocked.";
+    default: return '';
+  }
+}
+
 // For scripts and the browser tests: where a world point is on the page.
 window.autochairRider = {
   clientOf(x, y) {
@@ -191,9 +208,13 @@ async function main() {
       } else if (topic === 'path') {
         state.path = msg.poses;
         view.redraw();
-      } else if (topic === 'door' && !msg.available) {
-        $('#door-note').textContent = 'Not available yet: door detection is not in this version.';
-        $('#door').classList.add('unavailable');
+      } else if (topic === 'door') {
+        if (!msg.available) {
+          $('#door-note').textContent = 'Not available yet: door detection is not in this version.';
+          $('#door').classList.add('unavailable');
+        } else {
+          $('#door-note').textContent = doorWords(msg);
+        }
       }
       render();
     },
