@@ -1,5 +1,6 @@
 #include "server/api/ws_hub.h"
 
+#include <algorithm>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
@@ -69,11 +70,14 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         if (it == self->subs_.end()) continue;
         Subscription& sub = it->second;
         // Tiles of one map update all go out together; a throttle applies between updates.
+        // On average one message per throttle period: each send schedules the next a period
+        // after the last one was due, and a frame a quarter period early still goes (ticks
+        // jitter; a strict check skipped every other 10 Hz tick for a 100 ms throttle).
         if (f.topic != "map" && f.topic != "progress" && f.topic != "events" &&
-            now - sub.last_sent < sub.throttle) {
+            now + sub.throttle / 4 < sub.next_due) {
           continue;
         }
-        sub.last_sent = now;
+        sub.next_due = std::max(sub.next_due + sub.throttle, now - sub.throttle);
         self->Enqueue(f.data, f.binary, true);
       }
     });
@@ -90,7 +94,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
  private:
   struct Subscription {
     SteadyClock::duration throttle{};
-    SteadyClock::time_point last_sent{};
+    SteadyClock::time_point next_due{};  // when the next message is due
   };
   struct Outgoing {
     std::shared_ptr<const std::string> data;
@@ -176,7 +180,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       const auto now = SteadyClock::now();
       for (const auto& t : topics) {
         for (const WsFrame& f : hub_.Latest(t)) Enqueue(f.data, f.binary, true);
-        subs_[t].last_sent = now;
+        subs_[t].next_due = now + subs_[t].throttle;
       }
     }
   }
