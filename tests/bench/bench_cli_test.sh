@@ -7,7 +7,9 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-"$bin" --help | grep -q 'runtime' || fail "--help does not list the runtime suite"
+# To a file first: grep -q quits at the first match, and a writer then dies of SIGPIPE.
+"$bin" --help > "$work/help.txt"
+grep -q 'runtime' "$work/help.txt" || fail "--help does not list the runtime suite"
 "$bin" runtime --ticks 20000 --repetitions 3 --seed 4 --json "$work/out.json" > "$work/table" \
   || fail "runtime suite failed"
 grep -q 'ticks_per_s' "$work/table" || fail "table lacks ticks_per_s"

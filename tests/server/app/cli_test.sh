@@ -24,13 +24,18 @@ expect_error() {
 
 free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
 
-"$bin" --help | grep -q -- '--data-dir' || fail "--help does not list --data-dir"
+# Output goes to a file before grep -q reads it: grep quits at the first match, and with
+# pipefail a writer still writing then dies of SIGPIPE and fails the check.
+"$bin" --help > "$work/help.txt"
+grep -q -- '--data-dir' "$work/help.txt" || fail "--help does not list --data-dir"
 
 # The effective config is valid JSON and a valid config.
 "$bin" --print-config > "$work/effective.json" || fail "--print-config failed"
 python3 -m json.tool "$work/effective.json" >/dev/null || fail "--print-config is not JSON"
-"$bin" --check-config "$work/effective.json" | grep -q ': ok' || fail "--check-config rejects --print-config"
-"$bin" --print-config --port 9123 | grep -q '"port": 9123' || fail "--port not in --print-config"
+"$bin" --check-config "$work/effective.json" > "$work/check.txt"
+grep -q ': ok' "$work/check.txt" || fail "--check-config rejects --print-config"
+"$bin" --print-config --port 9123 > "$work/port.json"
+grep -q '"port": 9123' "$work/port.json" || fail "--port not in --print-config"
 
 # Bad input: each names the problem and where.
 echo '{"runtime": {"control_hz": 500}}' > "$work/range.json"
