@@ -56,6 +56,7 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
     const bool live_only = result.status.code() == nav::planning::kGoalOccupied && static_map &&
                            !nav::costmap::FootprintInCollision(*static_map, goal, footprint_);
     plan_ms = MsSince(t0);
+    ++plans;
     return {result.status, std::move(result.path.poses), live_only};
   }
 
