@@ -34,8 +34,11 @@ struct DoorMissionOptions {
   double look_s = 1.2;
   double back_up_m = 0.7;
   double back_up_speed = 0.15;  // m/s
-  double edge_band_m = 0.12;    // frame noise cleared this far into the opening, m
-  double edge_depth_m = 0.2;    // ... this far either side of the opening's line, m
+  // Off by default: clearing the frame's edge noise gets the chair through doors it otherwise
+  // stops at, but with a leaf beside the frame (the doors bench's D05) it let the chair touch
+  // it. Until that is understood, a traversal stops short rather than risk contact.
+  double edge_band_m = 0.0;   // frame noise cleared this far into the opening, m
+  double edge_depth_m = 0.2;  // ... this far either side of the opening's line, m
 
   template <class V>
   void VisitFields(V& v) {
