@@ -6,7 +6,6 @@
 #include <limits>
 
 namespace autochair::hw::sim {
-namespace {
 
 std::array<Eigen::Vector2d, 4> Corners(const OrientedRect& r) {
   const Eigen::Vector2d ax(std::cos(r.yaw), std::sin(r.yaw));
@@ -14,6 +13,8 @@ std::array<Eigen::Vector2d, 4> Corners(const OrientedRect& r) {
   const Eigen::Vector2d hx = ax * r.half_size.x(), hy = ay * r.half_size.y();
   return {r.center + hx + hy, r.center - hx + hy, r.center - hx - hy, r.center + hx - hy};
 }
+
+namespace {
 
 // Distance from p to segment ab.
 double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ struct OrientedRect {
   Eigen::Vector2d half_size;
   double yaw = 0.0;
 };
+// The rectangle's corners, counter-clockwise from front-left (+x +y).
+std::array<Eigen::Vector2d, 4> Corners(const OrientedRect& r);
 bool RectsOverlap(const OrientedRect& a, const OrientedRect& b);
 double RectCircleDistance(const OrientedRect& r, const Eigen::Vector2d& c, double radius);
 double RectRectDistance(const OrientedRect& a, const OrientedRect& b);

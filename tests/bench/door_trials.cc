@@ -24,18 +24,6 @@ constexpr double kRestSpeed = 0.05;   // m/s
 constexpr double kDetectGateM = 0.3;  // a sighting this near the true centre is the door, m
 constexpr double kPassingBand = 1.0;  // side clearance is measured within this of the line, m
 
-std::vector<Eigen::Vector2d> Corners(const hw::sim::OrientedRect& r) {
-  const double c = std::cos(r.yaw), s = std::sin(r.yaw);
-  std::vector<Eigen::Vector2d> out;
-  for (const double fx : {-1.0, 1.0}) {
-    for (const double fy : {-1.0, 1.0}) {
-      const double x = fx * r.half_size.x(), y = fy * r.half_size.y();
-      out.push_back(r.center + Eigen::Vector2d(c * x - s * y, s * x + c * y));
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<DoorTrial> DoorTrials(const hw::sim::World& world, const nav::ChairModel& chair,
@@ -125,7 +113,7 @@ DoorTrialResult RunDoorTrial(const server::Config& base, const std::string& worl
   r.contact = !sim.contacts().empty();
   bool across = true;
   for (const Eigen::Vector2d& corner :
-       Corners(hw::sim::FootprintRect(sim.true_pose(), sim.chair()))) {
+       hw::sim::Corners(hw::sim::FootprintRect(sim.true_pose(), sim.chair()))) {
     if ((corner - door.center()).dot(beyond) <= 0) across = false;
   }
   const double past = (sim.true_pose().translation() - door.center()).dot(beyond);
