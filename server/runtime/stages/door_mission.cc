@@ -48,7 +48,6 @@ void DoorMission::Stop() {
 void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
                           const nav::Pose2& map_T_base) {
   if (!active()) return;
-  last_pose_ = map_T_base;
   if (last_detect_ &&
       nav::ToSeconds(frame.stamp - *last_detect_) < 1.0 / options_.detect_hz - 1e-6) {
     return;
@@ -94,7 +93,6 @@ void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
       axis_ = estimate_.AxisFrom(map_T_base.translation());
       status_.first_distance_m = d.centre.cast<double>().norm();
     }
-    status_.sighting_widths_m.push_back((s.right - s.left).norm());
     break;
   }
   if (estimate_.valid()) {

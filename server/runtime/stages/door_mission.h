@@ -74,11 +74,10 @@ struct DoorStatus {
   double width_m = 0.0;
   double confidence = 0.0;
   int sightings = 0;
-  double first_distance_m = 0.0;          // from the chair to the opening at the first sighting, m
-  double last_detect_ms = 0.0;            // wall time of the newest detection, ms
-  std::vector<double> detect_ms;          // every detection's wall time this mission, ms
-  std::vector<double> sighting_widths_m;  // each accepted sighting's width, m
-  std::string failure;                    // code when failed
+  double first_distance_m = 0.0;  // from the chair to the opening at the first sighting, m
+  double last_detect_ms = 0.0;    // wall time of the newest detection, ms
+  std::vector<double> detect_ms;  // every detection's wall time this mission, ms
+  std::string failure;            // code when failed
 };
 
 class DoorMission {
@@ -105,6 +104,8 @@ class DoorMission {
   Step Tick(nav::Time now, const std::optional<nav::Pose2>& pose,
             nav::executive::MissionState navigator, const nav::Status& navigator_failure);
 
+  // True when ClearEdgeNoise changes anything (a door is measured and edge_band_m > 0).
+  bool clears_edge_noise() const { return has_door() && options_.edge_band_m > 0; }
   // Frees the lethal cells inside the measured opening within edge_band_m of its edges and
   // edge_depth_m of its line: depth noise and flying pixels at the frame, which the detector's
   // fit averages out but a costmap keeps. The middle of the opening is left as seen.
@@ -125,7 +126,6 @@ class DoorMission {
   Phase phase_ = Phase::kIdle;
   nav::Time started_{};
   std::optional<nav::Time> last_detect_;
-  std::optional<nav::Pose2> last_pose_;
   std::optional<nav::Pose2> search_start_;           // where the chair was when it began to look
   Eigen::Vector2d axis_ = Eigen::Vector2d::UnitX();  // the way through, fixed at the first sighting
   std::string too_narrow_;  // the detector's message when the only openings were too narrow

@@ -293,7 +293,7 @@ void NavStage::Step(const TickContext& tick, RuntimeState& state) {
   // Through a measured door, the edge noise of its frame is not an obstacle (it would close a
   // 0.81 m door to less than the chair): the controller and the gate see the corrected copy.
   const nav::costmap::Costmap* local_map = &local_.costmap();
-  if (door_.active() && door_.has_door()) {
+  if (door_.active() && door_.clears_edge_noise()) {
     door_costmap_ = local_.costmap();
     door_.ClearEdgeNoise(door_costmap_);
     local_map = &door_costmap_;
