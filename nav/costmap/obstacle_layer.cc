@@ -1,6 +1,7 @@
 #include "nav/costmap/obstacle_layer.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "nav/costmap/raytrace.h"
 
@@ -31,18 +32,44 @@ void ObstacleLayer::Forget(Time now, Bounds& bounds) {
     marks_.pop_front();
     const auto it = newest_mark_.find(old.key);
     if (it == newest_mark_.end() || it->second.newest > old.stamp) continue;  // seen since
-    newest_mark_.erase(it);
-    if (!forget) continue;
-    if (const std::optional<CellIndex> c = grid_.WorldToCell(old.point)) {
-      if (grid_.at(*c) == kLethalCost) grid_.at(*c) = kNoInformation;
-      bounds.Expand(old.point);
+    const std::optional<CellIndex> c = grid_.WorldToCell(old.point);
+    const bool obstacle = c && grid_.at(*c) == kLethalCost;
+    if (forget && obstacle && !InView(old.point)) {
+      // Out of sight is not gone: look again after another persistence.
+      it->second.newest = now;
+      marks_.push_back({now, old.key, old.point});
+      continue;
     }
+    newest_mark_.erase(it);
+    if (!forget || !c) continue;
+    if (obstacle) grid_.at(*c) = kNoInformation;
+    bounds.Expand(old.point);
   }
+}
+
+bool ObstacleLayer::InView(const Eigen::Vector2d& p) const {
+  if (view_.ranges.empty() || !(view_.angle_increment > 0)) return false;
+  const Eigen::Vector2d d = p - view_origin_;
+  const double bearing =
+      std::remainder(std::atan2(d.y(), d.x()) - view_.angle_min, 2 * std::numbers::pi);
+  // Nearest bin; bearings just outside the fan are out of view.
+  const double index = std::round(
+      (bearing < -0.5 * view_.angle_increment ? bearing + 2 * std::numbers::pi : bearing) /
+      view_.angle_increment);
+  if (!(index >= 0) || index >= static_cast<double>(view_.ranges.size())) return false;
+  const float r = view_.ranges[static_cast<std::size_t>(index)];
+  if (std::isnan(r)) return false;  // the camera saw nothing there: no evidence either way
+  const double reach = std::isinf(r) ? view_.range_max : static_cast<double>(r);
+  // Within a cell and a half of the return: the camera looked at it (nearer is cleared by the
+  // ray; farther is hidden behind the return).
+  return d.norm() <= reach + 1.5 * grid_.resolution();
 }
 
 void ObstacleLayer::Apply(const ObstacleObservation& o, Bounds& bounds) {
   if (!std::isfinite(o.origin.x()) || !std::isfinite(o.origin.y())) return;
   bounds.Expand(o.origin);
+  view_origin_ = o.origin;
+  view_ = o.scan;
   // Clear first, then mark, so this frame's obstacles survive its own rays.
   const ClearingScan& scan = o.scan;
   const double reach = std::min<double>(scan.range_max, options_.raytrace_max_range);

@@ -23,11 +23,11 @@ using test::ToAscii;
 struct ObstacleFixture {
   LayeredCostmap layered{kNoInformation};
   ObstacleLayer* layer = nullptr;
-  explicit ObstacleFixture(int confirm = 1) {
+  explicit ObstacleFixture(int confirm = 1, bool mark_scan_hits = true) {
     layered.Resize({-2, -2}, 0.05, 80, 80);
     ObstacleLayerOptions options;
     options.confirm_observations = confirm;
-    options.mark_scan_hits = true;
+    options.mark_scan_hits = mark_scan_hits;
     layer = &layered.AddLayer(std::make_unique<ObstacleLayer>(options));
   }
   Cost At(double x, double y) const {
@@ -129,20 +129,50 @@ TEST(ObstacleLayerTest, MarkingStopsAtTheMaximumRange) {
   EXPECT_EQ(layer.grid().at(*layer.grid().WorldToCell({1.5, 0.0})), kNoInformation);
 }
 
-TEST(ObstacleLayerTest, MarksNotRenewedAreForgottenAfterThePersistence) {
-  ObstacleFixture f;  // default persistence 2.5 s
-  f.layer->AddObservation(Frame(1.0, {{1.0, 0.0}, {0.0, 1.0}}));
+TEST(ObstacleLayerTest, MarksInViewNotRenewedAreForgottenAfterThePersistence) {
+  ObstacleFixture f(1, /*mark_scan_hits=*/false);  // default persistence 2.5 s
+  // The camera at the origin looks along +x; every bin returns at 1 m (the marks' distance), so
+  // it looks at both marks without its rays clearing them.
+  const ClearingScan looking = Scan(71, 1.0f);
+  const Eigen::Vector2d ahead(1.0, 0.0), aside(std::cos(0.5), std::sin(0.5));
+  f.layer->AddObservation(Frame(1.0, {ahead, aside}, looking));
   f.layered.UpdateMap(Pose2());
   ASSERT_EQ(f.At(1.0, 0.0), kLethalCost);
-  // (0, 1) is seen again at 3 s, (1, 0) never: at 4 s only the renewed mark remains.
-  f.layer->AddObservation(Frame(3.0, {{0.0, 1.0}}));
-  f.layer->AddObservation(Frame(4.0, {}));
+  // `aside` is seen again at 3 s, `ahead` never: at 4 s only the renewed mark remains.
+  f.layer->AddObservation(Frame(3.0, {aside}, looking));
+  f.layer->AddObservation(Frame(4.0, {}, looking));
   f.layered.UpdateMap(Pose2());
-  EXPECT_EQ(f.At(1.0, 0.0), kNoInformation);
-  EXPECT_EQ(f.At(0.0, 1.0), kLethalCost);
-  f.layer->AddObservation(Frame(5.6, {}));
+  EXPECT_EQ(f.At(ahead.x(), ahead.y()), kNoInformation);
+  EXPECT_EQ(f.At(aside.x(), aside.y()), kLethalCost);
+  f.layer->AddObservation(Frame(5.6, {}, looking));
   f.layered.UpdateMap(Pose2());
-  EXPECT_EQ(f.At(0.0, 1.0), kNoInformation);
+  EXPECT_EQ(f.At(aside.x(), aside.y()), kNoInformation);
+}
+
+TEST(ObstacleLayerTest, MarksOutOfViewAreKeptUntilTheCameraLooksAgain) {
+  ObstacleFixture f(1, /*mark_scan_hits=*/false);
+  const Eigen::Vector2d behind(-1.0, 0.2), hidden(1.5, 0.0), blank(std::cos(0.3), std::sin(0.3));
+  f.layer->AddObservation(Frame(1.0, {behind, hidden, blank}));
+  // Then, for a minute: the fan looks along +x but nothing behind; its bin towards `hidden`
+  // returns at 1 m (something nearer hides it), and the bin towards `blank` returns nothing.
+  // Bins are 1 deg apart (0.3 rad is bin 35 + 17); neighbouring rays would cross the same cells.
+  ClearingScan scan = Scan(71, 1.8f);
+  for (int i = -2; i <= 2; ++i) {
+    scan.ranges[static_cast<std::size_t>(35 + i)] = 1.0f;
+    scan.ranges[static_cast<std::size_t>(35 + 17 + i)] = ClearingScan::kUnknown;
+  }
+  for (double t = 2.0; t <= 60.0; t += 1.0) f.layer->AddObservation(Frame(t, {}, scan));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(behind.x(), behind.y()), kLethalCost);
+  EXPECT_EQ(f.At(hidden.x(), hidden.y()), kLethalCost);
+  EXPECT_EQ(f.At(blank.x(), blank.y()), kLethalCost);
+  // Turned round, the camera sees nothing where `behind` was (its bin returns beyond it, at
+  // 1.8 m, so the ray clears it at once).
+  ClearingScan turned = Scan(71, 1.8f);
+  turned.angle_min += std::numbers::pi;
+  f.layer->AddObservation(Frame(61.0, {}, turned));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(behind.x(), behind.y()), kFreeCost);
 }
 
 TEST(ObstacleLayerTest, ACellIsAnObstacleOnceTwoFramesInARowSawIt) {
