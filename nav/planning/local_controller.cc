@@ -8,6 +8,7 @@
 #include "nav/core/angle.h"
 #include "nav/core/option_ranges.h"
 #include "nav/core/twist_motion.h"
+#include "nav/planning/line_tracking.h"
 
 namespace autochair::nav::planning {
 namespace {
@@ -22,8 +23,13 @@ double DiscGap(const costmap::Footprint& f, const Pose2& pose, const Eigen::Vect
   return std::hypot(dx, dy) - radius;
 }
 
-constexpr double kSharpTurn = 0.6;    // a path turn this sharp (rad within 0.3 m) is a corner
-constexpr double kCornerSpeed = 0.2;  // speed when reaching a corner, m/s
+constexpr double kSharpTurn = 0.6;  // a path turn this sharp (rad within 0.3 m) is a corner
+constexpr double kCornerSpeed = 0.2;
+// A tracked run: the path turns by less than this within 0.3 m (rad), and the chair is within
+// these of its line (further off, the sampler brings it back first).
+constexpr double kStraightTurn = 0.03;
+constexpr double kRunMaxOffset = 0.15;   // m
+constexpr double kRunMaxHeading = 0.35;  // rad  // speed when reaching a corner, m/s
 // The way on from a corner is the path's direction this far past it, m.
 constexpr double kCornerSpan = 0.35;
 // How long after a rollout's end a moving obstacle must still miss the chair standing there, s.
@@ -32,7 +38,9 @@ constexpr double kMovingAfterS = 1.5;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPredictionStep = 0.02;  // s
 constexpr double kHistory = 1.0;          // commands kept beyond the latency, s
-constexpr double kStill = 1e-3;           // m/s or rad/s: below this a rate counts as zero
+constexpr double kStill = 1e-3;
+constexpr double kMoving = 0.02;  // m/s: measured speeds beyond this are driving           // m/s
+                                  // or rad/s: below this a rate counts as zero
 
 // Moves `value` towards `target` by at most `up` (away from zero) or `down` (towards zero).
 double Ramp(double value, double target, double up, double down) {
@@ -52,6 +60,13 @@ std::pair<double, double> Window(double value, double lo, double hi, double up, 
 }
 
 // Cover of a rectangle by circles along its long axis (see the constructor).
+costmap::Footprint Padded(costmap::Footprint f, double padding) {
+  f.front += padding;
+  f.back -= padding;
+  f.half_width += padding;
+  return f;
+}
+
 double CoverRadius(const costmap::Footprint& f, const std::vector<Eigen::Vector2d>& centres) {
   constexpr double kStep = 0.002;  // m along the outline
   double worst = 0;
@@ -97,11 +112,12 @@ std::string_view ControlStatusCode(ControlStatus status) {
 }
 
 LocalController::LocalController(LocalControllerOptions options, costmap::Footprint footprint)
-    : options_(options), footprint_(footprint), padded_footprint_(footprint) {
+    : options_(options),
+      footprint_(footprint),
+      padded_footprint_(Padded(footprint, options.footprint_padding)),
+      run_footprint_(
+          Padded(footprint, std::min(options.run_padding_m, options.footprint_padding))) {
   assert(options_.Validate().ok());
-  padded_footprint_.front += options_.footprint_padding;
-  padded_footprint_.back -= options_.footprint_padding;
-  padded_footprint_.half_width += options_.footprint_padding;
   // Circles of the rectangle's half short side along its long axis, at most a radius apart:
   // distance (from the field) minus radius estimates the clearance, exactly at the sides and
   // the ends' middles; beyond the padded rectangle's cover radius it is certainly free.
@@ -182,7 +198,7 @@ double LocalController::FieldAt(const Eigen::Vector2d& p) const {
   return std::isfinite(d) ? d : 1e9;
 }
 
-bool LocalController::PoseClear(const Pose2& pose, double* clearance) const {
+bool LocalController::PoseClear(const Pose2& pose, double* clearance, bool run) const {
   double nearest = kInfinity;
   for (const Eigen::Vector2d& c : circles_) nearest = std::min(nearest, FieldAt(pose * c));
   *clearance = std::max(0.0, nearest - circle_radius_);
@@ -191,11 +207,12 @@ bool LocalController::PoseClear(const Pose2& pose, double* clearance) const {
   if (nearest > free_distance_ + 1.5 * map_->resolution()) return true;
   const costmap::Cost unknown =
       options_.unknown_is_obstacle ? costmap::kLethalCost : costmap::kFreeCost;
-  return costmap::FootprintCost(*map_, pose, padded_footprint_, unknown) < costmap::kLethalCost;
+  return costmap::FootprintCost(*map_, pose, run ? run_footprint_ : padded_footprint_, unknown) <
+         costmap::kLethalCost;
 }
 
 bool LocalController::RolloutClear(const Pose2& start, const Twist& first, bool braking,
-                                   double duration, double* clearance, Pose2* end) const {
+                                   double duration, double* clearance, Pose2* end, bool run) const {
   const double dt = options_.rollout_step_s;
   const double decel = options_.max_decel * dt, angular = options_.max_angular_accel * dt;
   Pose2 pose = start;
@@ -212,7 +229,7 @@ bool LocalController::RolloutClear(const Pose2& start, const Twist& first, bool 
     pose = pose * IntegrateTwist(twist, step);
     elapsed += step;
     double c = 0;
-    if (!PoseClear(pose, &c)) return false;
+    if (!PoseClear(pose, &c, run)) return false;
     least = std::min(least, c);
     if (moving_) {
       const Time at = rollout_start_ + FromSeconds(elapsed);
@@ -306,6 +323,44 @@ std::optional<Twist> LocalController::Sample(const Pose2& start, const Twist& fr
   return best;
 }
 
+std::optional<Twist> LocalController::TrackRun(const Pose2& start, const Twist& from,
+                                               double speed_cap, const PathPoint& near) const {
+  const LocalControllerOptions& o = options_;
+  const double end = std::min(near.s + o.run_straight_m, path_.length());
+  if (end - near.s < 0.2 || path_.NextCorner(near.s, end, kStraightTurn) < end - 1e-6) {
+    return std::nullopt;
+  }
+  const LineError error = ErrorToLine(start, near.point, near.yaw);
+  if (std::abs(error.lateral_m) > kRunMaxOffset || std::abs(error.heading) > kRunMaxHeading) {
+    return std::nullopt;
+  }
+  // Narrow: somewhere on the straight ahead (or beside the chair) the way is tight.
+  const double room = footprint_.half_width + o.run_room_m;
+  bool narrow = false;
+  for (double s = near.s - 0.5; s <= end + 1e-9 && !narrow; s += map_->resolution()) {
+    narrow = FieldAt(path_.At(s).point) < room;
+  }
+  if (!narrow) return std::nullopt;
+  const double dt = o.control_period_s;
+  const double settling = settle_left_m_ > 0 ? o.caster_settle_speed : o.run_speed;
+  const double v = Ramp(from.linear, std::min({speed_cap, o.run_speed, settling, o.max_speed}),
+                        o.max_accel * dt, o.max_decel * dt);
+  const double w_wanted =
+      LineTrackingYawRate(error, v, o.run_distance_constant_m, o.run_heading_gain);
+  const double w_step = o.max_angular_accel * dt;
+  const double w = std::clamp(std::clamp(w_wanted, from.angular - w_step, from.angular + w_step),
+                              -o.max_turn_rate, o.max_turn_rate);
+  const Twist cmd{v, w};
+  // Admissible when the chair can still stop clear after this period.
+  double clearance = 0;
+  Pose2 rollout_end;
+  if (v < kStill || !RolloutClear(start, cmd, /*braking=*/true, o.horizon_s, &clearance,
+                                  &rollout_end, /*run=*/true)) {
+    return std::nullopt;
+  }
+  return cmd;
+}
+
 std::optional<Twist> LocalController::TurnOnTheSpot(const Pose2& start, const Twist& from,
                                                     double yaw_error) const {
   const LocalControllerOptions& o = options_;
@@ -356,6 +411,13 @@ ControlOutput LocalController::Step(const ControlInput& in) {
   }
   map_ = in.local_costmap;
   moving_ = in.moving.empty() ? nullptr : &in.moving;
+  // Reversing leaves the casters trailing forwards-facing the wrong way (turning on the spot is
+  // counted where the turn is commanded).
+  if (in.velocity.linear < -kMoving) {
+    settle_left_m_ = o.caster_settle_m;
+  } else if (in.velocity.linear > kMoving) {
+    settle_left_m_ = std::max(0.0, settle_left_m_ - in.velocity.linear * o.control_period_s);
+  }
   rollout_start_ = in.now + FromSeconds(o.latency_s);
   // Clearances matter up to where the footprint is surely free plus the comfort band; the
   // bounded transform is exact that far and several times faster.
@@ -404,7 +466,10 @@ ControlOutput LocalController::Step(const ControlInput& in) {
     }
     // Aim inside the tolerance so the turn ends within it.
     const double aim = error - std::copysign(o.yaw_goal_tolerance / 2, error);
-    if (auto turn = TurnOnTheSpot(predicted, from, aim)) return Finish(out, *turn, in.now);
+    if (auto turn = TurnOnTheSpot(predicted, from, aim)) {
+      settle_left_m_ = o.caster_settle_m;
+      return Finish(out, *turn, in.now);
+    }
     out.status = ControlStatus::kBlocked;
     return Finish(out, stopped ? Twist{} : Brake(from), in.now);
   }
@@ -443,6 +508,7 @@ ControlOutput LocalController::Step(const ControlInput& in) {
   }
   if (mode_ == Mode::kTurnToPath) {
     if (auto turn = TurnOnTheSpot(predicted, from, turn_error)) {
+      settle_left_m_ = o.caster_settle_m;
       return Finish(out, *turn, in.now);
     }
     mode_ = Mode::kFollow;  // no room to turn here: let the sampler find an arc
@@ -463,6 +529,12 @@ ControlOutput LocalController::Step(const ControlInput& in) {
   if (to_corner < o.lookahead_m + 1.0 && near.s + to_corner < path_.length() - 1e-6) {
     cap = std::min(cap,
                    std::sqrt(kCornerSpeed * kCornerSpeed + o.max_decel * std::max(0.0, to_corner)));
+  }
+  if (const std::optional<Twist> run = TrackRun(predicted, from, cap, near)) {
+    still_steps_ = 0;
+    ++out.rollouts;
+    ++out.admissible;
+    return Finish(out, *run, in.now);
   }
   bool progressing = false;
   const std::optional<Twist> best = Sample(predicted, from, cap, near.s, &out, &progressing);

@@ -43,20 +43,38 @@ struct LocalControllerOptions {
   double corner_reach_m = 0.12;      // a corner this close ahead (along the path) is reached, m
   double corner_align_angle = 0.06;  // rad
   double footprint_padding = 0.05;   // margin around the chair for rejecting rollouts, m
-  double comfort_clearance = 0.3;    // closer than this to an obstacle costs, m
-  double min_approach_speed = 0.05;  // the goal approach never slows below this, m/s
-  double min_turn_rate = 0.1;        // turning on the spot never slows below this, rad/s
-  double path_weight = 1.0;          // per m of the rollout's end from the path
-  double carrot_weight = 1.0;        // per m of the rollout's end from the carrot
-  double heading_weight = 0.4;       // per rad of the end's heading against the path
-  double obstacle_weight = 0.6;      // at zero clearance (quadratic up to comfort_clearance)
-  double speed_weight = 0.2;         // for standing still instead of driving at max_speed
-  double smoothness_weight = 0.01;   // per full window of yaw rate change
-  double path_check_m = 3.0;         // the path this far ahead is checked for obstacles on it, m
-  double blocked_margin_m = 0.3;     // stop this far (along the path) before an obstacle on it, m
-  double stall_time_s = 2.0;         // standing still this long short of the goal is blocked, s
-  bool unknown_is_obstacle = false;  // unknown cells reject rollouts (off: the camera's blind
-                                     // spots behind and beside the chair are unknown)
+  // On a straight stretch of path through a gap with little room each side (a doorway), the
+  // chair tracks the line itself instead of the sampler's coarse choice: a few centimetres of
+  // drift there touch the frame. Narrow: obstacles nearer the path than the chair's half width
+  // plus run_room_m.
+  double run_straight_m = 0.8;           // the path must be straight this far ahead, m
+  double run_room_m = 0.25;              // m
+  double run_speed = 0.4;                // m/s
+  double run_distance_constant_m = 0.3;  // line-tracking gain (see LineTrackingYawRate), m
+  // The margin for a tracked run's rollouts: it drives slowly along a line held to a centimetre
+  // or two, and a 0.9 m door leaves 12 cm each side of a 0.66 m chair (the safety gate keeps
+  // its own margin), m.
+  double run_padding_m = 0.02;
+  double run_heading_gain = 2.0;  // heading feedback on a tracked run that needs no speed, 1/s
+  // Casters trailing the wrong way after reversing or turning on the spot swing round over the
+  // first few decimetres forward and yaw the chair by several degrees: a tracked run creeps
+  // that far so the line tracking can hold the heading.
+  double caster_settle_m = 0.3;       // m
+  double caster_settle_speed = 0.12;  // m/s
+  double comfort_clearance = 0.3;     // closer than this to an obstacle costs, m
+  double min_approach_speed = 0.05;   // the goal approach never slows below this, m/s
+  double min_turn_rate = 0.1;         // turning on the spot never slows below this, rad/s
+  double path_weight = 1.0;           // per m of the rollout's end from the path
+  double carrot_weight = 1.0;         // per m of the rollout's end from the carrot
+  double heading_weight = 0.4;        // per rad of the end's heading against the path
+  double obstacle_weight = 0.6;       // at zero clearance (quadratic up to comfort_clearance)
+  double speed_weight = 0.2;          // for standing still instead of driving at max_speed
+  double smoothness_weight = 0.01;    // per full window of yaw rate change
+  double path_check_m = 3.0;          // the path this far ahead is checked for obstacles on it, m
+  double blocked_margin_m = 0.3;      // stop this far (along the path) before an obstacle on it, m
+  double stall_time_s = 2.0;          // standing still this long short of the goal is blocked, s
+  bool unknown_is_obstacle = false;   // unknown cells reject rollouts (off: the camera's blind
+                                      // spots behind and beside the chair are unknown)
 
   template <class V>
   void VisitFields(V& v) {
@@ -88,6 +106,23 @@ struct LocalControllerOptions {
     v.Field("rotate_lookahead_m", rotate_lookahead_m, "distance of the heading reference, m",
             Range{0.1, 3.0});
     v.Field("footprint_padding", footprint_padding, "rollout rejection margin, m", Range{0.0, 0.5});
+    v.Field("run_straight_m", run_straight_m,
+            "straight path ahead that makes a narrow stretch a tracked run, m", Range{0.2, 5.0});
+    v.Field("run_room_m", run_room_m,
+            "room beside the chair below which a straight stretch is a tracked run, m",
+            Range{0.0, 2.0});
+    v.Field("run_speed", run_speed, "speed on a tracked run, m/s", Range{0.05, 1.6});
+    v.Field("run_distance_constant_m", run_distance_constant_m,
+            "distance in which a tracked run corrects an offset, m", Range{0.05, 3.0});
+    v.Field("run_padding_m", run_padding_m, "rollout rejection margin on a tracked run, m",
+            Range{0.0, 0.5});
+    v.Field("run_heading_gain", run_heading_gain, "heading feedback on a tracked run, 1/s",
+            Range{0.0, 10.0});
+    v.Field("caster_settle_m", caster_settle_m,
+            "travel after reversing or turning on the spot done slowly on a tracked run, m",
+            Range{0.0, 2.0});
+    v.Field("caster_settle_speed", caster_settle_speed,
+            "speed on a tracked run while the casters swing round, m/s", Range{0.02, 1.0});
     v.Field("comfort_clearance", comfort_clearance, "clearance below which rollouts cost, m",
             Range{0.01, 2.0});
     v.Field("min_approach_speed", min_approach_speed, "slowest goal approach, m/s",
@@ -190,9 +225,10 @@ class LocalController {
   // smallest clearance estimate (m) and the last pose.
   // From a moving obstacle's disc to the padded footprint at `pose`, m (≤ 0: touching).
   double FootprintGap(const Pose2& pose, const Eigen::Vector2d& centre, double radius) const;
+  // `run`: with the tracked run's margin instead of footprint_padding.
   bool RolloutClear(const Pose2& start, const Twist& first, bool braking, double duration,
-                    double* clearance, Pose2* end) const;
-  bool PoseClear(const Pose2& pose, double* clearance) const;
+                    double* clearance, Pose2* end, bool run = false) const;
+  bool PoseClear(const Pose2& pose, double* clearance, bool run = false) const;
   // The distance field at p, m, clamped onto the window; large beyond its bound.
   double FieldAt(const Eigen::Vector2d& p) const;
   // Turns on the spot through `yaw_error` (rad, the sign says which way) while braking v;
@@ -201,6 +237,10 @@ class LocalController {
   // Arc length ahead of s (m) where the chair's rectangle, set on the path facing along it, first
   // touches a lethal cell; infinity when clear for path_check_m.
   double ObstacleOnPath(double s) const;
+  // On a narrow straight run (see LocalControllerOptions::run_straight_m): the line-tracking
+  // command within the dynamic window, when it is admissible; nullopt otherwise.
+  std::optional<Twist> TrackRun(const Pose2& start, const Twist& from, double speed_cap,
+                                const PathPoint& near) const;
   // One period of braking from `from` at the limits.
   Twist Brake(const Twist& from) const;
   ControlOutput Finish(ControlOutput out, const Twist& command, Time now);
@@ -208,6 +248,7 @@ class LocalController {
   LocalControllerOptions options_;
   costmap::Footprint footprint_;          // unpadded
   costmap::Footprint padded_footprint_;   // for rejecting rollouts
+  costmap::Footprint run_footprint_;      // the same on a tracked run
   std::vector<Eigen::Vector2d> circles_;  // base-frame centres of circles covering the footprint
   double circle_radius_ = 0;              // their radius: clearance = distance - radius
   double free_distance_ = 0;  // distance at every centre beyond which the padded footprint is free
@@ -218,6 +259,7 @@ class LocalController {
   int still_steps_ = 0;    // consecutive steps commanding zero while following
   Mode mode_ = Mode::kFollow;
   double turn_done_angle_ = 0.0;  // the heading error that ends the current turn on the spot, rad
+  double settle_left_m_ = 0.0;    // forward travel before the casters trail again, m
   std::optional<double> corner_yaw_;       // the heading a turn at a path corner ends at, rad
   std::deque<Sent> sent_;                  // recent commands, oldest first
   const costmap::Costmap* map_ = nullptr;  // during Step only

@@ -96,6 +96,21 @@ TEST(LocalControllerLoopTest, PassesA90cmDoorway) {
   ExpectArrivedCleanly(Drive(s), 0.05);
 }
 
+TEST(LocalControllerLoopTest, HoldsTheLineThroughAnADAMinimumDoorFromAnOffsetStart) {
+  // 0.80 m clear leaves 7 cm each side of the 0.66 m chair: less than the sampler's 5 cm margin
+  // plus half a cell, so only the tracked run (2 cm margin) gets through, and only on the line.
+  for (const Pose2& start : {Pose2(0, 0.04, 0.03), Pose2(0, -0.05, 0.0), Pose2(0, 0.0, -0.05)}) {
+    Scenario s{PolylinePath({{0, 0}, {6, 0}}, 0.0), start};
+    Box(s.map, {3.0, 0.40}, {3.1, 3.0});
+    Box(s.map, {3.0, -3.0}, {3.1, -0.40});
+    const ClosedLoopResult r = Drive(s);
+    EXPECT_TRUE(r.arrived) << "status " << ControlStatusCode(r.last_status) << " from y "
+                           << start.y() << " yaw " << start.yaw();
+    EXPECT_FALSE(r.contact);
+    EXPECT_LE(r.max_cross_track, 0.055);
+  }
+}
+
 TEST(LocalControllerLoopTest, StopsBeforeAnObstacleOnThePathAndFollowsADetourRoundIt) {
   Scenario s{PolylinePath({{0, 0}, {8, 0}}, 0.0), Pose2(0, 0, 0)};
   Box(s.map, {3.8, -0.2}, {4.2, 0.2});  // a 40 cm box on the path, open space around it
