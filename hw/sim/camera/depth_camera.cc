@@ -3,6 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "hw/sim/camera/depth_rows.h"
 #include "hw/sim/camera/frame_shader.h"
@@ -21,6 +27,27 @@ constexpr int kMaxGlassLayers = 4;
 // limit mix with a background slightly out of range, and not with nothing.
 constexpr double kDepthBeyondRange = 1.0;  // m
 
+// hits[0, n) = h, two hits (48 bytes) per three 16-byte stores: std::fill copies a 24-byte
+// struct field by field, reloading it each time.
+void FillHits(const RawHit& h, RawHit* hits, int n) {
+  int u = 0;
+#if defined(__SSE2__)
+  alignas(16) unsigned char pair[2 * sizeof(RawHit)];
+  std::memcpy(pair, &h, sizeof(RawHit));
+  std::memcpy(pair + sizeof(RawHit), &h, sizeof(RawHit));
+  const __m128i a = _mm_load_si128(reinterpret_cast<const __m128i*>(pair));
+  const __m128i b = _mm_load_si128(reinterpret_cast<const __m128i*>(pair + 16));
+  const __m128i c = _mm_load_si128(reinterpret_cast<const __m128i*>(pair + 32));
+  for (; u + 2 <= n; u += 2) {
+    auto* out = reinterpret_cast<unsigned char*>(hits + u);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), a);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 16), b);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 32), c);
+  }
+#endif
+  for (; u < n; ++u) hits[u] = h;
+}
+
 HitClass ClassOf(const RawHit& h) {
   if (h.primitive != nullptr) return h.primitive->hit_class;
   return h.part == FloorHit::Part::kHoleSide ? HitClass::kHoleSide : HitClass::kFloor;
@@ -30,10 +57,17 @@ Material MaterialOf(const RawHit& h, Material floor_material) {
   return h.primitive != nullptr ? h.primitive->material : floor_material;
 }
 
-// Do two hits lie on one surface (primitive and face, or the same floor part)?
+// Do two hits lie on one surface (primitive and face, or the same floor part)? The fields that
+// say so fill bytes [8, 24) of a RawHit without padding, so two 8-byte compares decide it.
+static_assert(offsetof(RawHit, primitive) == 8 && offsetof(RawHit, face) == 16 &&
+              offsetof(RawHit, hole) == 20 && offsetof(RawHit, part) == 22 &&
+              offsetof(RawHit, valid) == 23 && sizeof(RawHit) == 24);
 bool SameSurface(const RawHit& a, const RawHit& b) {
-  return a.valid == b.valid && a.primitive == b.primitive && a.face == b.face && a.part == b.part &&
-         a.hole == b.hole;
+  std::uint64_t ka[2];
+  std::uint64_t kb[2];
+  std::memcpy(ka, &a.primitive, sizeof ka);
+  std::memcpy(kb, &b.primitive, sizeof kb);
+  return ka[0] == kb[0] && ka[1] == kb[1];
 }
 
 // The moving cylinders as primitives, numbered after the static ones (FrameShader keys on it).
@@ -122,14 +156,47 @@ class FrameCaster {
   // that starts beyond a pixel's best hit is what Cast's early exit does, so every pixel gets
   // the bytes Cast would give it. `active` lists the candidates that may cover row v, in
   // order.
+  // With `level_row` every ray of the row has the same z component (a camera without roll), so
+  // away from holes the floor's hit is one depth for the whole row.
   void CastRow(int v, const std::vector<std::uint32_t>& active, const PixelRay* rays, RawHit* hits,
-               int width) const {
+               int width, bool level_row) const {
     // Floor(ray, 0) for the row, with the two common outcomes copied whole rather than built
     // field by field per pixel.
     RawHit miss;
     miss.t = t_limit_;
     RawHit floor;
     floor.SetFloor(FloorHit{0.0, FloorHit::Part::kFloor, -1, -1});
+    if (level_row) {
+      // Floor()'s arithmetic once: the same inverse, so the same depth as every pixel's.
+      const PixelRay& ray = rays[0];
+      const double tf = -o_.z() * ray.inv[2];
+      const bool reaches = ray.d.z() < 0 && tf < t_limit_;
+      RawHit row_hit = miss;
+      if (reaches && tf > 0.0) {
+        row_hit = floor;
+        row_hit.t = tf;
+      }
+      FillHits(row_hit, hits, width);
+      // Only the pixels whose floor point lies in a hole's bounds take the hole's path.
+      if (reaches && !holes_.empty()) {
+        for (int u = 0; u < width; ++u) {
+          const double x = o_.x() + tf * rays[u].d.x();
+          const double y = o_.y() + tf * rays[u].d.y();
+          if (InAnyHoleBounds(holes_, x, y)) {
+            hits[u] = miss;
+            CastFloor(holes_, o_, rays[u].d, 0.0, &hits[u]);
+          }
+        }
+      }
+    } else {
+      CastFloorRow(rays, hits, width, miss, floor);
+    }
+    CastCandidates(v, active, rays, hits);
+  }
+
+  // Floor(ray, 0) for each pixel of a row.
+  void CastFloorRow(const PixelRay* rays, RawHit* hits, int width, const RawHit& miss,
+                    const RawHit& floor) const {
     for (int u = 0; u < width; ++u) {
       const PixelRay& ray = rays[u];
       RawHit& hit = hits[u];
@@ -146,6 +213,11 @@ class FrameCaster {
         hit.t = tf;
       }
     }
+  }
+
+  // The candidates' part of CastRow.
+  void CastCandidates(int v, const std::vector<std::uint32_t>& active, const PixelRay* rays,
+                      RawHit* hits) const {
     for (const std::uint32_t index : active) {
       int u0 = 0;
       int u1 = -1;
@@ -315,6 +387,9 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
   const double* const column[3] = {columns.data(), columns.data() + width,
                                    columns.data() + 2 * width};
   const Color background = BackgroundColor();
+  // A camera without roll: x' moves a ray only horizontally, so a row's rays share their z.
+  const bool level_rows =
+      std::all_of(column[2], column[2] + width, [](double c) { return c == 0; });
 
   // A glass pixel: the depth stops at the first pane that reflects (5%), the colour shows what
   // lies behind all of them, tinted by each. Rare, so it keeps a path of its own.
@@ -368,13 +443,13 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
     const Eigen::Vector3d row = R.col(2) + ray_y_[v] * R.col(1);
     float* s_row = depth_rows.StartSensed(v);
     float* r_row = depth_rows.StartReturned(v);
-    MakeRowRays(row, column, width, row_rays.data());
+    MakeRowRays(row, column, width, row_rays.data(), level_rows);
     if (raster) {
       active.clear();
       for (std::uint32_t c = 0; c < bins.size(); ++c) {
         if (bins.RowFirst(c) <= v && v <= bins.RowLast(c)) active.push_back(c);
       }
-      caster.CastRow(v, active, row_rays.data(), row_hits.data(), width);
+      caster.CastRow(v, active, row_rays.data(), row_hits.data(), width, level_rows);
     } else {
       for (int u = 0; u < width; ++u) {
         row_hits[u] = caster.Cast(row_rays[u], 0.0, bins.TileBegin(u, v), bins.TileEnd(u, v));
@@ -403,20 +478,28 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
       const HitClass hit_class = ClassOf(first);
       const Material m = MaterialOf(first, floor_material);
       // The first hit is the ground truth, glass or not.
-      for (int p = u; p < end; ++p) {
-        const auto t = static_cast<float>(row_hits[p].t);
-        if (row_hits[p].t <= k.max_range) {
-          labels[p] = hit_class;
-          true_depth[p] = t;
-        }
-      }
       if (m == Material::kGlass) {
+        for (int p = u; p < end; ++p) {
+          if (row_hits[p].t <= k.max_range) {
+            labels[p] = hit_class;
+            true_depth[p] = static_cast<float>(row_hits[p].t);
+          }
+        }
         for (int p = u; p < end; ++p) glass_pixel(p, v, s_row, r_row);
         u = end;
         continue;
       }
+      // Every pixel belongs to one run, so storing the untouched values (kNothing, 0) where
+      // the hit is out of range is what leaving them would give, without a branch.
       for (int p = u; p < end; ++p) {
-        if (row_hits[p].t <= depth_limit) s_row[p] = r_row[p] = static_cast<float>(row_hits[p].t);
+        const double t = row_hits[p].t;
+        const auto tf = static_cast<float>(t);
+        const bool in_range = t <= k.max_range;
+        labels[p] = in_range ? hit_class : HitClass::kNothing;
+        true_depth[p] = in_range ? tf : 0.0f;
+        const float sensed = t <= depth_limit ? tf : 0.0f;
+        s_row[p] = sensed;
+        r_row[p] = sensed;
       }
       if (effects && (m == Material::kMetal || m == Material::kBlack)) {
         for (int p = u; p < end; ++p) {

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace autochair::hw::sim {
 namespace {
 
@@ -11,7 +15,26 @@ namespace {
 // must exist (zero padding).
 void EdgeJumps(const float* __restrict row, const float* __restrict up,
                const float* __restrict down, float* __restrict jump, int width) {
-  for (int u = 0; u < width; ++u) {
+  int u = 0;
+#if defined(__SSE2__)
+  // Four at a time by hand (the compiler does not): a mask in place of the multiply by 0 or 1
+  // (the product with 1 is the value, with 0 it is +0, as the mask gives), MAXPS for the
+  // comparisons (it returns a > b ? a : b), so the same bits.
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  auto part = [&](__m128 n, __m128 c) {
+    return _mm_and_ps(_mm_cmpgt_ps(n, zero), _mm_and_ps(abs_mask, _mm_sub_ps(n, c)));
+  };
+  for (; u + 4 <= width; u += 4) {
+    const __m128 c = _mm_loadu_ps(row + u);
+    const __m128 horizontal =
+        _mm_max_ps(part(_mm_loadu_ps(row + u - 1), c), part(_mm_loadu_ps(row + u + 1), c));
+    const __m128 vertical =
+        _mm_max_ps(part(_mm_loadu_ps(up + u), c), part(_mm_loadu_ps(down + u), c));
+    _mm_storeu_ps(jump + u, _mm_max_ps(horizontal, vertical));
+  }
+#endif
+  for (; u < width; ++u) {
     const float c = row[u];
     const float l = row[u - 1], r = row[u + 1], a = up[u], b = down[u];
     const float dl = static_cast<float>(l > 0.f) * std::fabs(l - c);
@@ -34,7 +57,9 @@ DepthRows::DepthRows(const Model& model, const PixelRandom& rng, std::uint16_t* 
       stride_(static_cast<std::size_t>(model.width) + 2),
       sensed_(4 * stride_, 0.0f),
       returned_(3 * static_cast<std::size_t>(model.width), 0.0f),
-      jump_(static_cast<std::size_t>(model.width), 0.0f) {}
+      jump_(static_cast<std::size_t>(model.width), 0.0f),
+      z_(static_cast<std::size_t>(model.width), 0.0),
+      noise_(static_cast<std::size_t>(model.width), 0.0) {}
 
 float* DepthRows::SensedRow(int v) {
   const std::size_t r = (v < 0 || v >= model_.height) ? 3 : static_cast<std::size_t>(v % 3);
@@ -73,15 +98,25 @@ void DepthRows::Finish(int v) {
   const bool flying = model_.flying_pixels;
   const bool noise = model_.noise;
   const float* const normal_table = normal_table_;
-  // The noise draw's counter, stepped along the row (PixelRandom::Spread).
-  std::uint64_t noise_spread =
-      PixelRandom::Spread(first_pixel, static_cast<std::uint32_t>(PixelStream::kNoise));
-  for (int u = 0; u < width; ++u, noise_spread += PixelRandom::kPixelSpreadStep) {
-    double z = r_row[u];
-    if (z <= 0) continue;
-    const auto pixel = first_pixel + static_cast<std::uint32_t>(u);
-    if (flying && jump_[u] >= min_jump) {
-      // At an edge: the neighbour across the largest jump (the first of equals) mixes in.
+  double* const z = z_.data();
+  double* const draw = noise_.data();
+  // The returned depths, with a mixed depth at the edges that fly: the neighbour across the
+  // largest jump (the first of equals) mixes in.
+  for (int u = 0; u < width; ++u) z[u] = r_row[u];
+  if (flying) {
+    int u = 0;
+    for (; u < width; ++u) {
+#if defined(__SSE2__)
+      // Edges are few: skip four pixels at a time while none of them is one.
+      if ((u & 3) == 0 && u + 4 <= width &&
+          _mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(jump_.data() + u), _mm_set1_ps(min_jump))) ==
+              0) {
+        u += 3;
+        continue;
+      }
+#endif
+      if (!(jump_[u] >= min_jump) || !(z[u] > 0)) continue;
+      const auto pixel = first_pixel + static_cast<std::uint32_t>(u);
       const double s = s_row[u];
       const float neighbours[4] = {s_row[u - 1], s_row[u + 1], s_up[u], s_down[u]};
       double z_other = 0;
@@ -92,13 +127,62 @@ void DepthRows::Finish(int v) {
           z_other = n;
         }
       }
-      z += FlyingPixelDepth(model_.flying, s, z_other, rng_.Bits(pixel, PixelStream::kFlying)) - s;
+      z[u] +=
+          FlyingPixelDepth(model_.flying, s, z_other, rng_.Bits(pixel, PixelStream::kFlying)) - s;
     }
-    if (noise) {
-      z += AxialNoiseSigma(z) * StandardNormalFromBits(rng_.FromSpread(noise_spread), normal_table);
+  }
+  // The noise draws of the whole row (pixels without a return too: no branch per pixel), one
+  // 64-bit draw per pixel pair (NoiseNormal), its counter stepped along the row
+  // (PixelRandom::Spread).
+  if (noise) {
+    int u = 0;
+    if ((first_pixel & 1) != 0) draw[u++] = NoiseNormal(rng_, first_pixel, normal_table);
+    std::uint64_t spread = PixelRandom::Spread((first_pixel + u) >> 1,
+                                               static_cast<std::uint32_t>(PixelStream::kNoise));
+    for (; u + 2 <= width; u += 2, spread += PixelRandom::kPixelSpreadStep) {
+      const std::uint64_t bits = rng_.FromSpread(spread);
+      draw[u] = StandardNormalFromBits32(static_cast<std::uint32_t>(bits), normal_table);
+      draw[u + 1] = StandardNormalFromBits32(static_cast<std::uint32_t>(bits >> 32), normal_table);
     }
-    if (z < min_range || z > max_range) continue;
-    depth_row[u] = static_cast<std::uint16_t>(z * 1000.0 + 0.5);
+    if (u < width) draw[u] = NoiseNormal(rng_, first_pixel + u, normal_table);
+  } else {
+    std::fill(draw, draw + width, 0.0);
+  }
+  // Noise, range limits and millimetres, branch free. Without noise the draw of 0 adds
+  // sigma * 0 = 0, which leaves every depth as it was.
+  int u = 0;
+#if defined(__SSE2__)
+  // Four pixels at a time: AxialNoiseSigma's and the loop's arithmetic in the same order, so the
+  // same bits (its constants are repeated here: change both together; the recorded depth hashes
+  // of frame_hash_test catch a mismatch); the millimetres fit the signed 16-bit pack when
+  // max_range is below 32 m.
+  if (max_range < 32.0) {
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d lo = _mm_set1_pd(min_range), hi = _mm_set1_pd(max_range);
+    const __m128d offset = _mm_set1_pd(0.4), c0 = _mm_set1_pd(0.0012), c2 = _mm_set1_pd(0.0019);
+    const __m128d mm = _mm_set1_pd(1000.0), half = _mm_set1_pd(0.5);
+    auto two = [&](int i) {
+      const __m128d zu = _mm_loadu_pd(z + i);
+      const __m128d e = _mm_sub_pd(zu, offset);
+      const __m128d sigma = _mm_add_pd(c0, _mm_mul_pd(_mm_mul_pd(c2, e), e));
+      const __m128d noisy = _mm_add_pd(zu, _mm_mul_pd(sigma, _mm_loadu_pd(draw + i)));
+      const __m128d r =
+          _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r_row + i))));
+      const __m128d ok = _mm_and_pd(_mm_cmpgt_pd(r, zero),
+                                    _mm_and_pd(_mm_cmpge_pd(noisy, lo), _mm_cmple_pd(noisy, hi)));
+      return _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_and_pd(ok, noisy), mm), half));
+    };
+    for (; u + 4 <= width; u += 4) {
+      const __m128i ab = _mm_unpacklo_epi64(two(u), two(u + 2));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(depth_row + u), _mm_packs_epi32(ab, ab));
+    }
+  }
+#endif
+  for (; u < width; ++u) {
+    const double zu = z[u];
+    const double noisy = zu + AxialNoiseSigma(zu) * draw[u];
+    const bool ok = r_row[u] > 0 && noisy >= min_range && noisy <= max_range;
+    depth_row[u] = static_cast<std::uint16_t>((ok ? noisy : 0.0) * 1000.0 + 0.5);
   }
 }
 

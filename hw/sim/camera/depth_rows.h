@@ -52,6 +52,8 @@ class DepthRows {
   std::vector<float> sensed_;    // three ring rows, then the zero row
   std::vector<float> returned_;  // three ring rows
   std::vector<float> jump_;      // one row's largest jump to a neighbour
+  std::vector<double> z_;        // one row's returned depths with flying pixels, m
+  std::vector<double> noise_;    // one row's standard normal draws
 };
 
 }  // namespace autochair::hw::sim

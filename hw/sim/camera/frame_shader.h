@@ -80,6 +80,12 @@ class FrameShader {
   Color ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
   // RayCaster::Describe + ShadeOpaque for a cylinder side, with the texture kept per frame.
   Color ShadeCylinderSide(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
+  // The texture of primitive p's cylinder side, made on first use.
+  const SurfaceTexture& SideTexture(const Primitive& p);
+  // ShadeCylinderSide's colour with the material known: M == p.material.
+  template <Material M>
+  static Color ShadeSideAs(const Primitive& p, const SurfaceTexture& t, double hit_t,
+                           const Eigen::Vector3d& o, const Eigen::Vector3d& d);
   Face MakeFace(const Primitive& p, int face) const;
   Face MakeFloorFace() const;
 

@@ -84,4 +84,21 @@ inline double StandardNormalFromBits(std::uint64_t bits) {
   return StandardNormalFromBits(bits, NormalQuantileTable());
 }
 
+// The same from 32 random bits: 12 choose the bin, 20 interpolate (a millionth of a bin is
+// far finer than the millimetre output needs). The depth noise takes two per 64-bit draw.
+inline double StandardNormalFromBits32(std::uint32_t bits, const float* table) {
+  const std::uint32_t bin = bits >> (32 - kNormalTableBits);
+  const double f =
+      static_cast<double>(static_cast<std::int32_t>(bits & 0xfffffu)) * (1.0 / 1048576.0);
+  const double lo = table[bin];
+  return lo + f * (table[bin + 1] - lo);
+}
+
+// Pixel p's axial-noise normal: one kNoise draw serves the pixels 2k and 2k + 1 (the low and
+// the high 32 bits), which halves the hashing per depth pixel.
+inline double NoiseNormal(const PixelRandom& rng, std::uint32_t pixel, const float* table) {
+  const std::uint64_t bits = rng.Bits(pixel >> 1, PixelStream::kNoise);
+  return StandardNormalFromBits32(static_cast<std::uint32_t>(bits >> (32 * (pixel & 1))), table);
+}
+
 }  // namespace autochair::hw::sim

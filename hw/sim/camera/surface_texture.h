@@ -126,7 +126,8 @@ inline float CellPattern(const SurfaceTexture& t, const PatternCell& cell) {
     const float tone = 0.78f + 0.30f * CoarseCell(t, cell.a, cell.b);
     return tone * (0.90f + 0.14f * CellValue(t.keys[1], cell.a, cell.c));
   } else if constexpr (M == Material::kFabric) {
-    const float weave = ((cell.a + cell.b) & 1) != 0 ? 0.92f : 1.05f;
+    static constexpr float kWeave[2] = {1.05f, 0.92f};  // looked up: no branch per pixel
+    const float weave = kWeave[(cell.a + cell.b) & 1];
     return weave * (0.84f + 0.22f * CoarseCell(t, cell.a >> 4, cell.b >> 4));
   } else if constexpr (M == Material::kMetal) {
     return 0.88f + 0.10f * CellValue(t.keys[1], 0, cell.a) +

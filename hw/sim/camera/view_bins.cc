@@ -6,6 +6,28 @@
 namespace autochair::hw::sim {
 namespace {
 
+#if defined(__SSE2__)
+// mask ? a : b, lane by lane (mask lanes all ones or all zeros).
+inline __m128d Select(__m128d mask, __m128d a, __m128d b) {
+  return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+}
+
+// Narrows [*mins, *maxs] lane by lane by the x of each edge e[0, n) on the line y of that lane,
+// where the edge spans it: x(y) = x0 + (y - y0) slope, as the scalar loops compute it.
+template <class Edge>
+void NarrowByEdges(const Edge* e, int n, __m128d y, __m128d* mins, __m128d* maxs) {
+  const __m128d big = _mm_set1_pd(1e300), small = _mm_set1_pd(-1e300);
+  for (int i = 0; i < n; ++i) {
+    const __m128d y0 = _mm_set1_pd(e[i].y0);
+    const __m128d in = _mm_and_pd(_mm_cmpge_pd(y, y0), _mm_cmple_pd(y, _mm_set1_pd(e[i].y1)));
+    const __m128d x =
+        _mm_add_pd(_mm_set1_pd(e[i].x0), _mm_mul_pd(_mm_sub_pd(y, y0), _mm_set1_pd(e[i].slope)));
+    *mins = _mm_min_pd(*mins, Select(in, x, big));
+    *maxs = _mm_max_pd(*maxs, Select(in, x, small));
+  }
+}
+#endif
+
 // Corners closer to the camera plane than this are clipped before projection, m.
 constexpr double kNearClip = 1e-4;
 
@@ -242,15 +264,36 @@ bool ViewBins::RowSpan(std::uint32_t index, int v, int* u0, int* u1) const {
   // The hull's extent in x over the band of rows v +- 1, not just on the line y = v: a row
   // that only grazes the hull within rounding still gets its pixels tested.
   const double band[2] = {v - 1.0, v + 1.0};
+  // Selects rather than branches (the compiler keeps branches for these): which points and
+  // edges the band meets changes from candidate to candidate, so branches on it are
+  // mispredicted. The extremes are the same.
   double x_min = 1e300;
   double x_max = -1e300;
+  const Edge* e = hull_edges_.data() + h.edge_first;
+#if defined(__SSE2__)
+  {
+    const __m128d big = _mm_set1_pd(1e300), small = _mm_set1_pd(-1e300);
+    const __m128d lo = _mm_set1_pd(band[0]), hi = _mm_set1_pd(band[1]);
+    __m128d mins = big, maxs = small;
+    for (int i = 0; i < h.count; ++i) {
+      const __m128d y = _mm_set1_pd(p[i].y());
+      const __m128d x = _mm_set1_pd(p[i].x());
+      const __m128d in = _mm_and_pd(_mm_cmpge_pd(y, lo), _mm_cmple_pd(y, hi));
+      mins = _mm_min_pd(mins, Select(in, x, big));
+      maxs = _mm_max_pd(maxs, Select(in, x, small));
+    }
+    // Both band lines at once.
+    NarrowByEdges(e, h.edge_count, _mm_set_pd(band[1], band[0]), &mins, &maxs);
+    x_min = std::min(_mm_cvtsd_f64(mins), _mm_cvtsd_f64(_mm_unpackhi_pd(mins, mins)));
+    x_max = std::max(_mm_cvtsd_f64(maxs), _mm_cvtsd_f64(_mm_unpackhi_pd(maxs, maxs)));
+  }
+#else
   for (int i = 0; i < h.count; ++i) {
     if (p[i].y() >= band[0] && p[i].y() <= band[1]) {
       x_min = std::min(x_min, p[i].x());
       x_max = std::max(x_max, p[i].x());
     }
   }
-  const Edge* e = hull_edges_.data() + h.edge_first;
   for (int i = 0; i < h.edge_count; ++i) {
     for (const double y : band) {
       if (y < e[i].y0 || y > e[i].y1) continue;
@@ -259,6 +302,7 @@ bool ViewBins::RowSpan(std::uint32_t index, int v, int* u0, int* u1) const {
       x_max = std::max(x_max, x);
     }
   }
+#endif
   if (x_min > x_max || x_max < -1 || x_min > last_column_ + 1) return false;
   *u0 = static_cast<int>(std::clamp(std::floor(x_min) - 1, 0.0, last_column_));
   *u1 = static_cast<int>(std::clamp(std::ceil(x_max) + 1, 0.0, last_column_));
@@ -348,12 +392,20 @@ template <class Edge>
 bool PolygonInterval(const Edge* e, int n, double y, double* x0, double* x1) {
   double lo = 1e300;
   double hi = -1e300;
+#if defined(__SSE2__)
+  // Selects, not branches (see RowSpan).
+  __m128d l = _mm_set1_pd(1e300), h = _mm_set1_pd(-1e300);
+  NarrowByEdges(e, n, _mm_set1_pd(y), &l, &h);
+  lo = _mm_cvtsd_f64(l);
+  hi = _mm_cvtsd_f64(h);
+#else
   for (int i = 0; i < n; ++i) {
     if (y < e[i].y0 || y > e[i].y1) continue;
     const double x = e[i].x0 + (y - e[i].y0) * e[i].slope;
     lo = std::min(lo, x);
     hi = std::max(hi, x);
   }
+#endif
   *x0 = lo;
   *x1 = hi;
   return lo <= hi;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -49,12 +50,11 @@ struct ViewCandidate {
   const Primitive* primitive = nullptr;
 };
 
-// One pixel's ray: d = R (x', y', 1), so t is optical depth; the inverses and the signs of the
-// direction are computed once and shared by every candidate.
+// One pixel's ray: d = R (x', y', 1), so t is optical depth; the inverses are computed once and
+// shared by every candidate (a negative one: the ray enters a slab by its upper bound).
 struct PixelRay {
   Eigen::Vector3d d;
   double inv[3];
-  int negative[3];  // 1 where the component is negative: the ray enters by the upper bound
 };
 
 namespace view_detail {
@@ -81,32 +81,40 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
   const double ix = 1.0 / d.x();
   const double iy = 1.0 / d.y();
   const double iz = 1.0 / d.z();
-  return {d, {ix, iy, iz}, {ix < 0, iy < 0, iz < 0}};
+  return {d, {ix, iy, iz}};
 }
 
 // The rays of one image row: out[u] = MakePixelRay(row + (column[0][u], column[1][u],
 // column[2][u])), two pixels at a time where SSE2 is there (the same sums and quotients, so the
 // same bits).
+// With `level` (column[2] all zeros: a camera without roll) and row.z() != 0 every ray of the
+// row has d.z = row.z() exactly, so its inverse is one division for the row.
 inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3], int n,
-                        PixelRay* out) {
+                        PixelRay* out, bool level = false) {
   int u = 0;
 #if defined(__SSE2__)
+  static_assert(sizeof(PixelRay) == 6 * sizeof(double) && offsetof(PixelRay, inv) == 24,
+                "PixelRay is d then inv, six doubles");
   const __m128d one = _mm_set1_pd(1.0);
-  const __m128d zero = _mm_setzero_pd();
+  const __m128d rx = _mm_set1_pd(row.x()), ry = _mm_set1_pd(row.y()), rz = _mm_set1_pd(row.z());
+  const bool level_z = level && row.z() != 0;
+  const __m128d row_iz = _mm_div_pd(one, rz);
   for (; u + 2 <= n; u += 2) {
-    PixelRay& a = out[u];
-    PixelRay& b = out[u + 1];
-    for (int axis = 0; axis < 3; ++axis) {
-      const __m128d d = _mm_add_pd(_mm_set1_pd(row(axis)), _mm_loadu_pd(column[axis] + u));
-      const __m128d inv = _mm_div_pd(one, d);
-      const int negative = _mm_movemask_pd(_mm_cmplt_pd(inv, zero));
-      _mm_storel_pd(&a.d(axis), d);
-      _mm_storeh_pd(&b.d(axis), d);
-      _mm_storel_pd(&a.inv[axis], inv);
-      _mm_storeh_pd(&b.inv[axis], inv);
-      a.negative[axis] = negative & 1;
-      b.negative[axis] = negative >> 1;
-    }
+    const __m128d dx = _mm_add_pd(rx, _mm_loadu_pd(column[0] + u));
+    const __m128d dy = _mm_add_pd(ry, _mm_loadu_pd(column[1] + u));
+    const __m128d dz = level_z ? rz : _mm_add_pd(rz, _mm_loadu_pd(column[2] + u));
+    const __m128d ix = _mm_div_pd(one, dx);
+    const __m128d iy = _mm_div_pd(one, dy);
+    const __m128d iz = level_z ? row_iz : _mm_div_pd(one, dz);
+    // Each ray's six doubles [dx dy dz ix iy iz] in three stores.
+    auto* a = reinterpret_cast<double*>(&out[u]);
+    auto* b = reinterpret_cast<double*>(&out[u + 1]);
+    _mm_storeu_pd(a, _mm_unpacklo_pd(dx, dy));
+    _mm_storeu_pd(a + 2, _mm_unpacklo_pd(dz, ix));
+    _mm_storeu_pd(a + 4, _mm_unpacklo_pd(iy, iz));
+    _mm_storeu_pd(b, _mm_unpackhi_pd(dx, dy));
+    _mm_storeu_pd(b + 2, _mm_unpackhi_pd(dz, ix));
+    _mm_storeu_pd(b + 4, _mm_unpackhi_pd(iy, iz));
   }
 #endif
   for (; u < n; ++u) {
@@ -164,15 +172,15 @@ inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3
   double t_far = t_max;
   int f = 0;
   if (c.kind == ViewCandidate::Kind::kAlignedBox) {
-    Slab(c.slab[0], ray.inv[0], ray.negative[0], 0, t_near, t_far, f);
-    Slab(c.slab[1], ray.inv[1], ray.negative[1], 1, t_near, t_far, f);
+    Slab(c.slab[0], ray.inv[0], ray.inv[0] < 0, 0, t_near, t_far, f);
+    Slab(c.slab[1], ray.inv[1], ray.inv[1] < 0, 1, t_near, t_far, f);
   } else {
     const double ix = 1.0 / (c.cos_yaw * ray.d.x() + c.sin_yaw * ray.d.y());
     const double iy = 1.0 / (-c.sin_yaw * ray.d.x() + c.cos_yaw * ray.d.y());
     Slab(c.slab[0], ix, ix < 0, 0, t_near, t_far, f);
     Slab(c.slab[1], iy, iy < 0, 1, t_near, t_far, f);
   }
-  Slab(c.slab[2], ray.inv[2], ray.negative[2], 2, t_near, t_far, f);
+  Slab(c.slab[2], ray.inv[2], ray.inv[2] < 0, 2, t_near, t_far, f);
   if (t_near > t_far || t_near <= t_min || t_near >= t_max) return false;
   *t = t_near;
   *face = (c.kind == ViewCandidate::Kind::kAlignedBox && f < 4) ? c.face_map[f] : f;

@@ -104,6 +104,10 @@ INSTANTIATE_TEST_SUITE_P(Worlds, BundledWorldFrames,
 // The office scene from three poses (the glass room, the metal cabinets and legs, the black
 // shelf, the floor hole, two people): the hashes the per-pixel renderer gave before the per-run
 // one replaced it. A different compiler or floating-point model may legitimately change them.
+// The depth hashes were re-recorded when the axial noise moved to one 64-bit draw per pixel
+// pair (NoiseNormal in pixel_random.h, half the hashing per depth pixel): the noise is drawn
+// from the same distribution, only the stream differs. Colour, labels and true depth kept
+// their bytes.
 TEST(FrameHashTest, OfficeSceneRendersTheRecordedBytes) {
   const Scene scene = testing::OfficeScene();
   const DepthCamera camera(scene, DepthCameraOptions{});
@@ -113,9 +117,9 @@ TEST(FrameHashTest, OfficeSceneRendersTheRecordedBytes) {
                              HitClass::kPerson)};
   const nav::Pose2 poses[] = {{2.0, 7.0, 0.3}, {9.0, 7.0, 1.7}, {16.5, 7.2, -0.2}};
   const FrameHashes expected[] = {
-      {0xa543c681d58364c0ULL, 0xe39e62c123cc1e37ULL, 0xcf9adabf669038b4ULL, 0xaef0d525e0ddd3f3ULL},
-      {0x5e7f650d9fd629b9ULL, 0x0083dac3a565a692ULL, 0x2e63491532307ca4ULL, 0xda2ca338dcf5e6bcULL},
-      {0x3b323917b6c6a812ULL, 0xf61bd9ffb003d06eULL, 0x8000bb5aab14273cULL, 0x9d5776b15fca6591ULL},
+      {0x7899ab25e65b3c13ULL, 0xe39e62c123cc1e37ULL, 0xcf9adabf669038b4ULL, 0xaef0d525e0ddd3f3ULL},
+      {0x8856b30605822fc6ULL, 0x0083dac3a565a692ULL, 0x2e63491532307ca4ULL, 0xda2ca338dcf5e6bcULL},
+      {0x3543db7c4d6a2cdeULL, 0xf61bd9ffb003d06eULL, 0x8000bb5aab14273cULL, 0x9d5776b15fca6591ULL},
   };
   for (int i = 0; i < 3; ++i) {
     const FrameHashes h =

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 namespace autochair::hw::sim {
@@ -61,6 +63,35 @@ TEST(PixelRandomTest, NormalHasUnitVarianceAndBoundedTails) {
   EXPECT_LE(max_abs, 3.85);  // tails cut at the 1/16384 quantiles
   EXPECT_GT(max_abs, 3.3);
   EXPECT_NEAR(static_cast<double>(within_one) / n, 0.6827, 0.003);  // shaped as a Gaussian
+}
+
+// The depth noise's normals, two per 64-bit draw: the same shape as above, and the two pixels
+// of a pair (and neighbouring pairs) uncorrelated.
+TEST(PixelRandomTest, PairedNoiseNormalsAreGaussianAndIndependent) {
+  const PixelRandom r(5, 7);
+  const float* table = NormalQuantileTable();
+  const int n = 400000;
+  double sum = 0, sum2 = 0, pair = 0, next = 0, max_abs = 0;
+  int within_one = 0;
+  double previous = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = NoiseNormal(r, static_cast<std::uint32_t>(i), table);
+    sum += x;
+    sum2 += x * x;
+    (i % 2 == 1 ? pair : next) += x * previous;
+    previous = x;
+    max_abs = std::max(max_abs, std::abs(x));
+    within_one += std::abs(x) < 1.0;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+  EXPECT_NEAR(pair / (n / 2), 0.0, 0.01);  // pixels 2k, 2k + 1: one draw
+  EXPECT_NEAR(next / (n / 2), 0.0, 0.01);  // pixels 2k + 1, 2k + 2: two draws
+  EXPECT_LE(max_abs, 3.85);
+  EXPECT_GT(max_abs, 3.3);
+  EXPECT_NEAR(static_cast<double>(within_one) / n, 0.6827, 0.003);
+  // A pure function of the pixel: the row loop's stepping gives the same draws.
+  EXPECT_EQ(NoiseNormal(r, 12345, table), NoiseNormal(PixelRandom(5, 7), 12345, table));
 }
 
 }  // namespace
