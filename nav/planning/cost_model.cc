@@ -41,11 +41,43 @@ CostModel::CostModel(const GlobalPlannerOptions& options, const costmap::Footpri
       if (profile.CostAtSquaredCells(d2) > c) beyond = d2;
     }
     // The true squared distance is an integer above `beyond`.
+    lethal_free_d2_[c] = beyond;
     clear_radius_[c] =
         std::sqrt(static_cast<double>(beyond + 1)) * res - res * std::numbers::sqrt2 / 2;
   }
   // Inscribed, lethal and unknown cells prove nothing.
-  for (int c = costmap::kInscribedCost; c <= costmap::kNoInformation; ++c) clear_radius_[c] = -1;
+  for (int c = costmap::kInscribedCost; c <= costmap::kNoInformation; ++c) {
+    clear_radius_[c] = -1;
+    lethal_free_d2_[c] = -1;
+  }
+
+  // Stencils: cell offsets whose centres lie in the rectangle grown by FootprintCost's half-cell
+  // rim (plus a hair, so that rounding can only add cells), at each class's heading.
+  const double rim = res / 2 * (1 + 1e-6);
+  stencil_reach_ = static_cast<int>(std::ceil((footprint.CircumscribedRadius() + rim) / res)) + 1;
+  stencils_.resize(distinct_classes_);
+  for (int k = 0; k < distinct_classes_; ++k) {
+    const double cs = std::cos(k * kClassAngle), sn = std::sin(k * kClassAngle);
+    for (int dy = -stencil_reach_; dy <= stencil_reach_; ++dy) {
+      for (int dx = -stencil_reach_; dx <= stencil_reach_; ++dx) {
+        const Eigen::Vector2d base(cs * dx * res + sn * dy * res, -sn * dx * res + cs * dy * res);
+        if (footprint.Contains(base, rim)) {
+          stencils_[k].push_back({dx, dy, std::int64_t{dx} * dx + std::int64_t{dy} * dy, 0});
+        }
+      }
+    }
+    std::sort(stencils_[k].begin(), stencils_[k].end(),
+              [](const StencilCell& a, const StencilCell& b) { return a.d2 < b.d2; });
+  }
+  stencil_start_.resize(distinct_classes_);
+  for (int k = 0; k < distinct_classes_; ++k) {
+    for (int c = 0; c < 256; ++c) {
+      const auto first =
+          std::find_if(stencils_[k].begin(), stencils_[k].end(),
+                       [&](const StencilCell& s) { return s.d2 > lethal_free_d2_[c]; });
+      stencil_start_[k][c] = static_cast<std::uint16_t>(first - stencils_[k].begin());
+    }
+  }
 
   // Tiles: the fewest that a cell below inscribed proves clear, each tile grown by FootprintCost's
   // half-cell rim; the grown tiles together cover exactly the grown rectangle.
@@ -81,6 +113,29 @@ void CostModel::Reset(const costmap::Costmap& map) {
   }
   cached_cells_.clear();
   map_ = &map;
+  if (stencil_width_ != map.width()) {
+    stencil_width_ = map.width();
+    for (auto& stencil : stencils_) {
+      for (StencilCell& s : stencil) s.offset = std::ptrdiff_t{s.dy} * map.width() + s.dx;
+    }
+  }
+}
+
+bool CostModel::CellPoseClear(std::size_t index, int cls) const {
+  const Cost c = map_->costs()[index];
+  if (c < check_from_cost_) return true;
+  const int w = map_->width(), x = static_cast<int>(index % w), y = static_cast<int>(index / w);
+  const int r = stencil_reach_;
+  if (x < r || y < r || x + r >= w || y + r >= map_->height()) {
+    const Eigen::Vector2d centre = map_->CellCenter({x, y});
+    return FootprintClear(Pose2(centre.x(), centre.y(), cls * kClassAngle), c);
+  }
+  const Cost* at = map_->costs().data() + index;
+  const std::vector<StencilCell>& stencil = stencils_[cls];
+  for (std::size_t k = stencil_start_[cls][c]; k < stencil.size(); ++k) {
+    if (at[stencil[k].offset] == costmap::kLethalCost) return false;
+  }
+  return true;
 }
 
 bool CostModel::FootprintClear(const Pose2& pose, Cost c) const {
@@ -104,9 +159,7 @@ bool CostModel::HeadingClassFree(std::size_t index, int cls) {
   const std::uint32_t checked = 1u << (2 * key), free = 2u << (2 * key);
   if (!(entry & checked)) {
     if (entry == 0) cached_cells_.push_back(static_cast<std::uint32_t>(index));
-    const Eigen::Vector2d c = map_->CellCenter(map_->IndexToCell(index));
-    const bool clear = FootprintClear(Pose2(c.x(), c.y(), cls * kClassAngle), map_->costs()[index]);
-    entry |= checked | (clear ? free : 0u);
+    entry |= checked | (CellPoseClear(index, key) ? free : 0u);
   }
   return entry & free;
 }

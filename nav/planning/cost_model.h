@@ -74,6 +74,9 @@ class CostModel {
  private:
   // The footprint check for a pose whose centre cell has cost `c` (not blocked).
   bool FootprintClear(const Pose2& pose, costmap::Cost c) const;
+  // The same check for the pose at a cell's centre at heading class `cls` (< distinct_classes_),
+  // by the class's stencil where it fits inside the map.
+  bool CellPoseClear(std::size_t index, int cls) const;
   bool HeadingClassFree(std::size_t index, int cls);
   // The highest cost among the traversable cells touching p, or nullopt when none is.
   std::optional<costmap::Cost> CentreCost(const Eigen::Vector2d& p) const;
@@ -90,6 +93,22 @@ class CostModel {
   double tile_reach_ = 0.0;  // from a tile's centre to its grown corners, m
   // Front-back symmetric footprints look the same at heading θ and θ + π.
   int distinct_classes_ = kHeadingClasses;
+  // Per cost: no lethal cell centre lies within this squared distance (cells) of the centre of
+  // a cell of that cost.
+  std::array<std::int64_t, 256> lethal_free_d2_{};
+  // Per distinct heading class, the cells FootprintCost covers for a pose at a cell's centre
+  // (a hair more: a cell exactly on the grown outline counts), nearest first; a check starts
+  // past those the centre's cost proves clear (stencil_start_), where the nearest obstacle, and
+  // so most collisions, lie. `offset` is for the bound map's width.
+  struct StencilCell {
+    int dx, dy;
+    std::int64_t d2;  // dx² + dy²
+    std::ptrdiff_t offset;
+  };
+  std::vector<std::vector<StencilCell>> stencils_;
+  std::vector<std::array<std::uint16_t, 256>> stencil_start_;  // per class, per centre cost
+  int stencil_reach_ = 0;                                      // largest |dx| or |dy|, cells
+  int stencil_width_ = -1;  // the map width the offsets were computed for
   const costmap::Costmap* map_ = nullptr;
   // Per cell: bit 2k = heading class k checked, bit 2k+1 = the chair fits.
   std::vector<std::uint32_t> heading_cache_;

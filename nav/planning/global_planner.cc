@@ -83,6 +83,7 @@ PlanResult GlobalPlanner::Plan(const costmap::Costmap& map, const Pose2& start, 
                      static_cast<std::uint32_t>(map.Index(*goal_cell)), options_);
   result.stats.expansions = found.expansions;
   result.stats.coarse_expansions = found.coarse_expansions;
+  result.stats.flood_expansions = found.flood_expansions;
   if (found.outcome == SearchOutcome::kTimeout) {
     return fail(kTimeout, "no path within the search budget after " +
                               std::to_string(found.expansions) + " expansions");

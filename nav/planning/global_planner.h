@@ -24,6 +24,7 @@ inline constexpr char kTimeout[] = "timeout";               // timeout_ms or max
 struct PlanStats {
   int expansions = 0;          // cells the search expanded
   int coarse_expansions = 0;   // blocks its heuristic expanded
+  int flood_expansions = 0;    // cells its backward flood from the goal expanded
   double search_cost = 0.0;    // the search path's cost (length × cost multipliers), m
   double search_length = 0.0;  // the search path's length before smoothing, m
   // Which path was returned: 2 smoothed, 1 shortcut only (smoothing collided), 0 the raw

@@ -17,6 +17,11 @@ struct GlobalPlannerOptions {
   double heuristic_weight = 1.3;
   double timeout_ms = 100.0;  // the search gives up with `timeout` after this long (0: never)
   int max_expansions = 0;     // or after expanding this many cells (0: no limit; deterministic)
+  // After this many expansions a backward flood from the goal starts alongside (two cells per
+  // expansion) and proves `no_path` once it runs dry: a goal in a pocket the coarse heuristic
+  // did not see is then refused in about the pocket's size instead of the whole map's. Easy
+  // plans finish before and pay nothing.
+  int flood_after_expansions = 16384;
 
   // Smoothing: line-of-sight shortcuts, then a gradient smoother, then resampling.
   bool smooth = true;
@@ -42,6 +47,9 @@ struct GlobalPlannerOptions {
             Range{1.0, 5.0});
     v.Field("timeout_ms", timeout_ms, "search time limit, ms (0 = none)", Range{0.0, 60000.0});
     v.Field("max_expansions", max_expansions, "search expansion limit (0 = none)",
+            Range{0, 100000000});
+    v.Field("flood_after_expansions", flood_after_expansions,
+            "expansions before a backward flood from the goal may prove no_path",
             Range{0, 100000000});
     v.Field("smooth", smooth, "shortcut and smooth the search's path");
     v.Field("shortcut_cost_tolerance", shortcut_cost_tolerance,

@@ -43,6 +43,40 @@ GridSearch::Result GridSearch::Search(CostModel& model, std::uint32_t start, std
 
   Result result;
   const std::vector<costmap::Cost>& costs = map.costs();
+
+  // The backward flood: cells from which the goal is reachable. A forward move m from a onto b
+  // is allowed when a is the start or not blocked, and b is the goal or fits entered by m.
+  flood_marks_.Begin(cells);
+  flood_.clear();
+  std::size_t flood_head = 0;
+  bool flooding = model.Multiplier(costs[goal]) != CostModel::kBlocked;
+  if (flooding) {
+    flood_marks_.Open(goal);
+    flood_.push_back(goal);
+  }
+  // One flood step; false when the flood ran dry (no path) without meeting the search.
+  auto flood_step = [&]() {
+    if (!flooding) return true;
+    if (flood_head == flood_.size()) return false;
+    ++result.flood_expansions;
+    const std::uint32_t b = flood_[flood_head++];
+    const int bx = static_cast<int>(b % w), by = static_cast<int>(b / w);
+    for (int m = 0; m < 8; ++m) {
+      const int ax = bx - kMoveDx[m], ay = by - kMoveDy[m];
+      if (ax < 0 || ay < 0 || ax >= w || ay >= h) continue;
+      const std::uint32_t a = static_cast<std::uint32_t>(static_cast<int>(b) - offset[m]);
+      if (flood_marks_.IsOpen(a)) continue;
+      if (a != start && model.Multiplier(costs[a]) == CostModel::kBlocked) continue;
+      if (b != goal && model.EntryHeading(b, m) < 0) continue;
+      if (a == start || marks_.IsOpen(a) || marks_.IsClosed(a)) {
+        flooding = false;  // the search has reached a cell that reaches the goal: done
+        return true;
+      }
+      flood_marks_.Open(a);
+      flood_.push_back(a);
+    }
+    return true;
+  };
   const float h_start = heuristic(sx, sy);
   result.outcome = SearchOutcome::kNoPath;
   if (h_start == CostModel::kBlocked) {
@@ -66,6 +100,10 @@ GridSearch::Result GridSearch::Search(CostModel& model, std::uint32_t start, std
       result.outcome = SearchOutcome::kTimeout;
       break;
     }
+    if (flooding && result.expansions > options.flood_after_expansions &&
+        (!flood_step() || !flood_step())) {
+      break;  // kNoPath
+    }
     const int x = static_cast<int>(top.index % w), y = static_cast<int>(top.index / w);
     const bool interior = x > 0 && y > 0 && x < w - 1 && y < h - 1;
     for (int m = 0; m < 8; ++m) {
@@ -86,6 +124,7 @@ GridSearch::Result GridSearch::Search(CostModel& model, std::uint32_t start, std
       move_[n] = static_cast<std::uint8_t>(m);
       heading_[n] = static_cast<std::uint8_t>(heading);
       heap_.Push(g + hn, g, n);
+      if (flooding && flood_marks_.IsOpen(n)) flooding = false;  // met: a path exists
     }
   }
   result.coarse_expansions = coarse_.expansions();

@@ -18,6 +18,11 @@ enum class SearchOutcome { kFound, kNoPath, kTimeout };
 // Stepping onto a cell costs the step length times the cell's CostModel multiplier and needs an
 // EntryHeading at which the chair fits, except on the goal cell, whose pose the caller checks at
 // the goal's own heading.
+// Once the search has expanded options.flood_after_expansions cells, a breadth-first flood runs
+// backward from the goal over the same moves, two cells per fine expansion, until it touches a
+// cell the search has reached: when the goal lies in a pocket the rectangle cannot enter and
+// the coarse heuristic did not see it, the flood runs dry within the pocket's size and proves
+// `kNoPath`, where the search alone would expand everything reachable from the start first.
 class GridSearch {
  public:
   struct Result {
@@ -27,6 +32,7 @@ class GridSearch {
     std::vector<std::uint8_t> headings;  // CostModel heading class the chair fits at, per cell
     int expansions = 0;                  // fine cells expanded
     int coarse_expansions = 0;           // blocks the heuristic's search expanded
+    int flood_expansions = 0;            // cells the backward flood expanded
   };
 
   // Searches from `start` to `goal` (cell indices of model.map(), both in the map).
@@ -39,6 +45,8 @@ class GridSearch {
   std::vector<std::uint8_t> heading_;  // the heading class it was reached at
   SearchMarks marks_;
   SearchHeap heap_;
+  SearchMarks flood_marks_;           // cells the backward flood has reached
+  std::vector<std::uint32_t> flood_;  // its FIFO queue
   CoarseHeuristic coarse_;
 };
 

@@ -12,6 +12,8 @@ constexpr double kMaxShortcutLength = 5.0;
 // Candidates tried past the last acceptable one before giving up on this anchor: a segment
 // that clips a corner can fail while a longer one, past the corner's shadow, succeeds.
 constexpr int kMaxMisses = 8;
+// The smoother stops early once no point moves more than this in a pass, m.
+constexpr double kSettled = 1e-5;
 
 }  // namespace
 
@@ -69,7 +71,14 @@ Polyline SmoothPolyline(const Polyline& points, int iterations, double smooth_we
                         const CostModel* model) {
   Polyline p = points;
   if (p.size() < 3) return p;
+  // The cost under each point, kept as it moves (one lookup per step instead of two).
+  std::vector<costmap::Cost> cost;
+  if (model) {
+    cost.reserve(p.size());
+    for (const Eigen::Vector2d& q : p) cost.push_back(model->CostAt(q));
+  }
   for (int it = 0; it < iterations; ++it) {
+    double moved = 0.0;  // the largest step of this pass, m²
     for (std::size_t i = 1; i + 1 < p.size(); ++i) {
       if (!pinned.empty() && pinned[i]) continue;
       const Eigen::Vector2d next = p[i] + data_weight * (points[i] - p[i]) +
@@ -77,10 +86,13 @@ Polyline SmoothPolyline(const Polyline& points, int iterations, double smooth_we
       if (model) {
         const costmap::Cost to = model->CostAt(next);
         if (model->Multiplier(to) == CostModel::kBlocked) continue;
-        if (model->NeedsFootprintCheck(to) && to > model->CostAt(p[i])) continue;
+        if (model->NeedsFootprintCheck(to) && to > cost[i]) continue;
+        cost[i] = to;
       }
+      moved = std::max(moved, (next - p[i]).squaredNorm());
       p[i] = next;
     }
+    if (moved < kSettled * kSettled) break;  // converged: further passes change nothing visible
   }
   return p;
 }
