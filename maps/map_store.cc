@@ -89,6 +89,28 @@ Status Unique(const Statement& s, const std::string& what) {
 
 bool Finite(double v) { return std::isfinite(v); }
 
+Status ValidateGrid(const nav::Grid& grid) {
+  if (grid.width() <= 0 || grid.height() <= 0) return Invalid("the grid is empty");
+  if (!(grid.resolution() > 0) || !Finite(grid.origin().x()) || !Finite(grid.origin().y())) {
+    return Invalid("the grid has a bad resolution or origin");
+  }
+  return Status::Ok();
+}
+
+Status ValidateDestination(const DestinationRecord& d) {
+  if (Status s = ValidateName(d.name, "name"); !s.ok()) return s;
+  if (!Finite(d.pose.x()) || !Finite(d.pose.y()) || !Finite(d.pose.yaw())) {
+    return Invalid("pose must be finite");
+  }
+  return Status::Ok();
+}
+
+// An item's failure, named as the request names it: "zones[2]: polygon needs ...".
+Status ItemError(const char* list, std::size_t index, const Status& s) {
+  return Status::Error(s.code(),
+                       std::string(list) + "[" + std::to_string(index) + "]: " + s.message());
+}
+
 }  // namespace
 
 nav::Result<std::string> EncodeGridPng(const nav::Grid& grid) {
@@ -190,18 +212,26 @@ Result<MapVersionInfo> MapStore::AddVersion(std::int64_t map_id, const nav::Grid
                                             const std::string& source, const std::string& author,
                                             std::optional<std::int64_t> parent_id,
                                             const std::string& note) {
-  if (grid.width() <= 0 || grid.height() <= 0) return Invalid("the grid is empty");
-  if (!(grid.resolution() > 0) || !Finite(grid.origin().x()) || !Finite(grid.origin().y())) {
-    return Invalid("the grid has a bad resolution or origin");
-  }
+  if (Status s = ValidateGrid(grid); !s.ok()) return s;
   auto png = EncodeGridPng(grid);
   if (!png.ok()) return png.status();
   Lock lock(db_.mutex());
-  {
-    Statement m(db_.handle(), "SELECT 1 FROM maps WHERE id = ?", "read map");
-    m.Bind(1, map_id);
-    if (!m.Step()) return m.status().ok() ? NotFound("map " + std::to_string(map_id)) : m.status();
-  }
+  return AddVersionLocked(map_id, grid, *png, source, author, parent_id, note);
+}
+
+Status MapStore::MapExistsLocked(std::int64_t map_id) const {
+  Statement m(db_.handle(), "SELECT 1 FROM maps WHERE id = ?", "read map");
+  m.Bind(1, map_id);
+  if (m.Step()) return Status::Ok();
+  return m.status().ok() ? NotFound("map " + std::to_string(map_id)) : m.status();
+}
+
+Result<MapVersionInfo> MapStore::AddVersionLocked(std::int64_t map_id, const nav::Grid& grid,
+                                                  const std::string& png, const std::string& source,
+                                                  const std::string& author,
+                                                  std::optional<std::int64_t> parent_id,
+                                                  const std::string& note) {
+  if (Status s = MapExistsLocked(map_id); !s.ok()) return s;
   if (parent_id) {
     Statement p(db_.handle(), "SELECT map_id FROM map_versions WHERE id = ?", "read parent");
     p.Bind(1, *parent_id);
@@ -228,7 +258,7 @@ Result<MapVersionInfo> MapStore::AddVersion(std::int64_t map_id, const nav::Grid
       .Bind(8, grid.resolution())
       .Bind(9, grid.origin().x())
       .Bind(10, grid.origin().y())
-      .BindBlob(11, *png)
+      .BindBlob(11, png)
       .Bind(12, now);
   if (!ins.Exec().ok()) {
     if (ins.constraint_failed()) return Invalid("bad version source \"" + source + "\"");
@@ -371,15 +401,24 @@ Result<DestinationRecord> MapStore::GetDestination(std::int64_t map_id, std::int
 
 Result<DestinationRecord> MapStore::PutDestination(const DestinationRecord& d,
                                                    const std::string& actor) {
-  if (Status s = ValidateName(d.name, "name"); !s.ok()) return s;
-  if (!Finite(d.pose.x()) || !Finite(d.pose.y()) || !Finite(d.pose.yaw())) {
-    return Invalid("pose must be finite");
-  }
-  if (auto m = GetMap(d.map_id); !m.ok()) return m.status();
-  if (d.id != 0) {
-    if (auto old = GetDestination(d.map_id, d.id); !old.ok()) return old.status();
-  }
+  if (Status s = ValidateDestination(d); !s.ok()) return s;
   Lock lock(db_.mutex());
+  return PutDestinationLocked(d, actor);
+}
+
+Result<DestinationRecord> MapStore::PutDestinationLocked(const DestinationRecord& d,
+                                                         const std::string& actor) {
+  if (Status s = MapExistsLocked(d.map_id); !s.ok()) return s;
+  if (d.id != 0) {
+    Statement old(db_.handle(), "SELECT 1 FROM destinations WHERE map_id = ? AND id = ?",
+                  "read destination");
+    old.Bind(1, d.map_id).Bind(2, d.id);
+    if (!old.Step()) {
+      if (!old.status().ok()) return old.status();
+      return NotFound("destination " + std::to_string(d.id) + " of map " +
+                      std::to_string(d.map_id));
+    }
+  }
   Statement s(db_.handle(),
               d.id == 0
                   ? "INSERT INTO destinations (map_id, name, x, y, yaw) VALUES (?, ?, ?, ?, ?)"
@@ -399,6 +438,11 @@ Result<DestinationRecord> MapStore::PutDestination(const DestinationRecord& d,
 
 Status MapStore::DeleteDestination(std::int64_t map_id, std::int64_t id, const std::string& actor) {
   Lock lock(db_.mutex());
+  return DeleteDestinationLocked(map_id, id, actor);
+}
+
+Status MapStore::DeleteDestinationLocked(std::int64_t map_id, std::int64_t id,
+                                         const std::string& actor) {
   Statement s(db_.handle(), "DELETE FROM destinations WHERE map_id = ? AND id = ?",
               "delete destination");
   s.Bind(1, map_id).Bind(2, id);
@@ -438,11 +482,20 @@ Result<ZoneRecord> MapStore::GetZone(std::int64_t map_id, std::int64_t id) const
 
 Result<ZoneRecord> MapStore::PutZone(const ZoneRecord& z, const std::string& actor) {
   if (Status s = ValidateZone(z); !s.ok()) return s;
-  if (auto m = GetMap(z.map_id); !m.ok()) return m.status();
-  if (z.id != 0) {
-    if (auto old = GetZone(z.map_id, z.id); !old.ok()) return old.status();
-  }
   Lock lock(db_.mutex());
+  return PutZoneLocked(z, actor);
+}
+
+Result<ZoneRecord> MapStore::PutZoneLocked(const ZoneRecord& z, const std::string& actor) {
+  if (Status s = MapExistsLocked(z.map_id); !s.ok()) return s;
+  if (z.id != 0) {
+    Statement old(db_.handle(), "SELECT 1 FROM zones WHERE map_id = ? AND id = ?", "read zone");
+    old.Bind(1, z.map_id).Bind(2, z.id);
+    if (!old.Step()) {
+      if (!old.status().ok()) return old.status();
+      return NotFound("zone " + std::to_string(z.id) + " of map " + std::to_string(z.map_id));
+    }
+  }
   Statement s(db_.handle(),
               z.id == 0 ? "INSERT INTO zones (map_id, name, kind, speed_limit, polygon) VALUES "
                           "(?, ?, ?, ?, ?)"
@@ -466,6 +519,10 @@ Result<ZoneRecord> MapStore::PutZone(const ZoneRecord& z, const std::string& act
 
 Status MapStore::DeleteZone(std::int64_t map_id, std::int64_t id, const std::string& actor) {
   Lock lock(db_.mutex());
+  return DeleteZoneLocked(map_id, id, actor);
+}
+
+Status MapStore::DeleteZoneLocked(std::int64_t map_id, std::int64_t id, const std::string& actor) {
   Statement s(db_.handle(), "DELETE FROM zones WHERE map_id = ? AND id = ?", "delete zone");
   s.Bind(1, map_id).Bind(2, id);
   if (!s.Exec().ok()) return s.status();
@@ -473,6 +530,69 @@ Status MapStore::DeleteZone(std::int64_t map_id, std::int64_t id, const std::str
     return NotFound("zone " + std::to_string(id) + " of map " + std::to_string(map_id));
   }
   return AuditLocked(actor, "zone.delete", nlohmann::json{{"map", map_id}, {"zone", id}}.dump());
+}
+
+Result<AppliedMapChanges> MapStore::ApplyChanges(std::int64_t map_id, const MapChanges& changes,
+                                                 const std::string& actor) {
+  // What can be checked without the database is checked first, outside the lock.
+  for (std::size_t i = 0; i < changes.destinations.size(); ++i) {
+    if (Status s = ValidateDestination(changes.destinations[i]); !s.ok()) {
+      return ItemError("destinations", i, s);
+    }
+  }
+  for (std::size_t i = 0; i < changes.zones.size(); ++i) {
+    if (Status s = ValidateZone(changes.zones[i]); !s.ok()) return ItemError("zones", i, s);
+  }
+  std::string png;
+  if (changes.version) {
+    if (Status s = ValidateGrid(changes.version->grid); !s.ok()) return s;
+    auto encoded = EncodeGridPng(changes.version->grid);
+    if (!encoded.ok()) return encoded.status();
+    png = std::move(encoded).value();
+  }
+  Lock lock(db_.mutex());
+  if (Status s = db_.Exec("BEGIN IMMEDIATE", "begin saving map changes"); !s.ok()) return s;
+  auto applied = [&]() -> Result<AppliedMapChanges> {
+    if (Status s = MapExistsLocked(map_id); !s.ok()) return s;
+    AppliedMapChanges out;
+    for (std::size_t i = 0; i < changes.deleted_destinations.size(); ++i) {
+      Status s = DeleteDestinationLocked(map_id, changes.deleted_destinations[i], actor);
+      if (!s.ok()) return ItemError("delete_destinations", i, s);
+    }
+    for (std::size_t i = 0; i < changes.deleted_zones.size(); ++i) {
+      Status s = DeleteZoneLocked(map_id, changes.deleted_zones[i], actor);
+      if (!s.ok()) return ItemError("delete_zones", i, s);
+    }
+    for (std::size_t i = 0; i < changes.destinations.size(); ++i) {
+      DestinationRecord d = changes.destinations[i];
+      d.map_id = map_id;
+      auto saved = PutDestinationLocked(d, actor);
+      if (!saved.ok()) return ItemError("destinations", i, saved.status());
+      out.destinations.push_back(*saved);
+    }
+    for (std::size_t i = 0; i < changes.zones.size(); ++i) {
+      ZoneRecord z = changes.zones[i];
+      z.map_id = map_id;
+      auto saved = PutZoneLocked(z, actor);
+      if (!saved.ok()) return ItemError("zones", i, saved.status());
+      out.zones.push_back(*saved);
+    }
+    if (const auto& v = changes.version) {
+      auto version = AddVersionLocked(map_id, v->grid, png, "edit", actor, v->parent_id, v->note);
+      if (!version.ok()) return version.status();
+      out.version = *version;
+    }
+    return out;
+  }();
+  if (!applied.ok()) {
+    (void)db_.Exec("ROLLBACK", "roll back map changes");
+    return applied.status();
+  }
+  if (Status s = db_.Exec("COMMIT", "commit map changes"); !s.ok()) {
+    (void)db_.Exec("ROLLBACK", "roll back map changes");
+    return s;
+  }
+  return applied;
 }
 
 Result<GoalRecord> MapStore::AddGoal(const std::string& spec_json, const std::string& author) {

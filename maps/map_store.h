@@ -79,6 +79,27 @@ struct AuditEntry {
   std::string detail;  // JSON text
 };
 
+// One save of the map editor: an optional new version (an edited grid) and changes to the
+// map's destinations and zones. MapStore::ApplyChanges writes all of it or none of it.
+struct MapChanges {
+  struct NewVersion {
+    nav::Grid grid;
+    std::int64_t parent_id = 0;  // a version of the same map
+    std::string note;
+  };
+  std::optional<NewVersion> version;
+  std::vector<std::int64_t> deleted_destinations;  // applied first, so a name can be reused
+  std::vector<std::int64_t> deleted_zones;
+  std::vector<DestinationRecord> destinations;  // id 0 adds one, else replaces that one
+  std::vector<ZoneRecord> zones;                // the same
+};
+
+struct AppliedMapChanges {
+  std::optional<MapVersionInfo> version;
+  std::vector<DestinationRecord> destinations;  // as saved (with their new ids), in order
+  std::vector<ZoneRecord> zones;
+};
+
 // The grid as stored: an 8-bit grey PNG whose pixel is the cell's int8 value as a byte
 // (lossless for every value).
 nav::Result<std::string> EncodeGridPng(const nav::Grid& grid);
@@ -125,6 +146,11 @@ class MapStore {
   nav::Result<ZoneRecord> PutZone(const ZoneRecord& z, const std::string& actor);
   nav::Status DeleteZone(std::int64_t map_id, std::int64_t id, const std::string& actor);
 
+  // Applies a save in one transaction: any failure (a bad zone, a taken name, an unknown id)
+  // rolls everything back, and its message names the item, e.g. "zones[1]: ...".
+  nav::Result<AppliedMapChanges> ApplyChanges(std::int64_t map_id, const MapChanges& changes,
+                                              const std::string& actor);
+
   // Records a new goal; the previous active one becomes superseded.
   nav::Result<GoalRecord> AddGoal(const std::string& spec_json, const std::string& author);
   nav::Result<GoalRecord> GetGoal(std::int64_t id) const;
@@ -145,6 +171,19 @@ class MapStore {
   nav::Status AuditLocked(const std::string& actor, const std::string& action,
                           const std::string& detail_json);
   nav::Result<MapVersionInfo> GetVersionLocked(std::int64_t version_id) const;
+  // The operations themselves, with the database mutex held (and checks done by the caller).
+  nav::Status MapExistsLocked(std::int64_t map_id) const;
+  nav::Result<MapVersionInfo> AddVersionLocked(std::int64_t map_id, const nav::Grid& grid,
+                                               const std::string& png, const std::string& source,
+                                               const std::string& author,
+                                               std::optional<std::int64_t> parent_id,
+                                               const std::string& note);
+  nav::Result<DestinationRecord> PutDestinationLocked(const DestinationRecord& d,
+                                                      const std::string& actor);
+  nav::Status DeleteDestinationLocked(std::int64_t map_id, std::int64_t id,
+                                      const std::string& actor);
+  nav::Result<ZoneRecord> PutZoneLocked(const ZoneRecord& z, const std::string& actor);
+  nav::Status DeleteZoneLocked(std::int64_t map_id, std::int64_t id, const std::string& actor);
 
   Database& db_;
 };

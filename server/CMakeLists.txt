@@ -30,6 +30,7 @@ add_library(server_core STATIC
   runtime/realtime_runner.cc
   runtime/pose_history.cc
   runtime/runtime.cc
+  runtime/async_sim_camera.cc
   runtime/devices.cc
   runtime/stack.cc
   runtime/stages/device_stages.cc
@@ -39,6 +40,7 @@ add_library(server_core STATIC
   runtime/stages/perception_stage.cc
   runtime/stages/recorder_stage.cc
   runtime/teleop_stage.cc
+  runtime/thread_priority.cc
 )
 target_link_libraries(server_core PUBLIC
   nav_core maps hw_sim hw_driver hw_replay hw_serial nav_perception nav_perception_memory

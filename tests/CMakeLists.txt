@@ -49,6 +49,7 @@ autochair_gtest(server_tests unit
   server/config/config_test.cc
   server/config/options_json_test.cc
   server/http/request_handler_test.cc
+  server/runtime/async_sim_camera_test.cc
   server/runtime/lockstep_runner_test.cc
   server/runtime/realtime_runner_test.cc
   server/runtime/runtime_test.cc
@@ -59,6 +60,8 @@ target_link_libraries(server_tests PRIVATE server_core)
 autochair_gtest(api_tests unit
   server/api/api_handler_test.cc
   server/api/api_loopback_test.cc
+  server/api/telemetry_test.cc
+  server/api/ws_hub_test.cc
 )
 target_link_libraries(api_tests PRIVATE server_core)
 

@@ -200,6 +200,10 @@ void ApiServer::OnTick(std::shared_ptr<const Snapshot> snapshot) {
   boost::asio::post(ioc_, [this, snapshot] { TrackGoal(*snapshot); });
 }
 
+void ApiServer::OnSample(std::shared_ptr<const Snapshot> sample, double sample_ms) {
+  hub_->PublishSample(std::move(sample), sample_ms);
+}
+
 void ApiServer::TrackGoal(const Snapshot& snapshot) {
   std::lock_guard<std::mutex> lock(goal_mutex_);
   const auto mission = snapshot.state.nav.mission;

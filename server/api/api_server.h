@@ -38,6 +38,9 @@ class ApiServer final : public RequestHandler {
 
   // After every tick (any thread): telemetry to WebSocket clients, goal outcomes to the store.
   void OnTick(std::shared_ptr<const Snapshot> snapshot);
+  // Mid-tick, on the tick thread (Runtime::SampleListener): the tick's early sample, from which
+  // WebSocket clients get status and pose before perception and navigation have run.
+  void OnSample(std::shared_ptr<const Snapshot> sample, double sample_ms);
   // Sends the active map version and its zones to the stack (at start and on activation).
   nav::Status LoadActiveMap(const std::string& source) const;
 

@@ -5,6 +5,8 @@
 
 #include "nav/costmap/raytrace.h"
 #include "nav/costmap/zone_layer.h"
+#include "server/api/api_error.h"
+#include "server/api/api_json.h"
 
 namespace autochair::server::api {
 namespace {
@@ -25,6 +27,51 @@ bool ReadPoint(const nlohmann::json& j, Eigen::Vector2d* p) {
 
 void Paint(nav::Grid& g, nav::CellIndex c, std::int8_t v) {
   if (g.Contains(c)) g.at(c) = v;
+}
+
+nav::Status ItemError(const std::string& list, std::size_t i, const nav::Status& s) {
+  return nav::Status::Error(s.code(), list + "[" + std::to_string(i) + "]: " + s.message());
+}
+
+// A list of records, each with an optional positive "id" (0 when absent).
+template <typename Record, typename From>
+nav::Status ReadRecords(const nlohmann::json& body, const std::string& key, From from,
+                        std::vector<Record>* out) {
+  auto it = body.find(key);
+  if (it == body.end()) return nav::Status::Ok();
+  if (!it->is_array()) return BadRequest(key + " must be an array");
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    nlohmann::json item = (*it)[i];
+    if (!item.is_object()) return ItemError(key, i, BadRequest("must be an object"));
+    std::int64_t id = 0;
+    if (item.contains("id")) {
+      if (!item["id"].is_number_integer() || item["id"].get<std::int64_t>() <= 0) {
+        return ItemError(key, i, BadRequest("id must be a positive integer"));
+      }
+      id = item["id"].get<std::int64_t>();
+      item.erase("id");
+    }
+    nav::Result<Record> rec = from(item);
+    if (!rec.ok()) return ItemError(key, i, rec.status());
+    rec->id = id;
+    out->push_back(*rec);
+  }
+  return nav::Status::Ok();
+}
+
+nav::Status ReadIds(const nlohmann::json& body, const std::string& key,
+                    std::vector<std::int64_t>* out) {
+  auto it = body.find(key);
+  if (it == body.end()) return nav::Status::Ok();
+  if (!it->is_array()) return BadRequest(key + " must be an array of ids");
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const auto& id = (*it)[i];
+    if (!id.is_number_integer() || id.get<std::int64_t>() <= 0) {
+      return ItemError(key, i, BadRequest("must be a positive integer id"));
+    }
+    out->push_back(id.get<std::int64_t>());
+  }
+  return nav::Status::Ok();
 }
 
 }  // namespace
@@ -123,6 +170,46 @@ nav::Result<nav::Grid> ApplyMapEdits(const nav::Grid& parent, const nlohmann::js
     }
   }
   return g;
+}
+
+nav::Result<maps::DestinationRecord> DestinationFromJson(const nlohmann::json& j) {
+  if (auto s = OnlyKeys(j, {"name", "pose"}); !s.ok()) return s;
+  auto name = StringField(j, "name");
+  if (!name.ok()) return name.status();
+  auto pose = PoseFromJson(j, "pose");
+  if (!pose.ok()) return pose.status();
+  return maps::DestinationRecord{0, 0, *name, *pose};
+}
+
+nav::Result<maps::ZoneRecord> ZoneFromJson(const nlohmann::json& j) {
+  if (auto s = OnlyKeys(j, {"name", "kind", "speed_limit", "polygon"}); !s.ok()) return s;
+  auto name = StringField(j, "name");
+  if (!name.ok()) return name.status();
+  auto kind = StringField(j, "kind");
+  if (!kind.ok()) return kind.status();
+  auto speed = NumberField(j, "speed_limit", 0.0);
+  if (!speed.ok()) return speed.status();
+  maps::ZoneRecord z{0, 0, *name, *kind, *speed, {}};
+  const auto polygon = j.value("polygon", nlohmann::json());
+  if (!polygon.is_array()) return BadRequest("polygon must be an array of [x, y]");
+  for (const auto& p : polygon) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+      return BadRequest("polygon must be an array of [x, y]");
+    }
+    z.polygon.emplace_back(p[0].get<double>(), p[1].get<double>());
+  }
+  return z;
+}
+
+nav::Result<maps::MapChanges> PlaceChangesFromJson(const nlohmann::json& body) {
+  maps::MapChanges c;
+  if (auto s = ReadRecords(body, "destinations", DestinationFromJson, &c.destinations); !s.ok()) {
+    return s;
+  }
+  if (auto s = ReadRecords(body, "zones", ZoneFromJson, &c.zones); !s.ok()) return s;
+  if (auto s = ReadIds(body, "delete_destinations", &c.deleted_destinations); !s.ok()) return s;
+  if (auto s = ReadIds(body, "delete_zones", &c.deleted_zones); !s.ok()) return s;
+  return c;
 }
 
 }  // namespace autochair::server::api

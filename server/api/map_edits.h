@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "maps/map_store.h"
 #include "nav/core/grid.h"
 #include "nav/core/status.h"
 
@@ -15,5 +16,18 @@ namespace autochair::server::api {
 // with V "free", "occupied" or "unknown"; coordinates in the map frame, m. Any bad operation
 // is invalid_argument naming its index, and nothing is applied.
 nav::Result<nav::Grid> ApplyMapEdits(const nav::Grid& parent, const nlohmann::json& edits);
+
+// A destination {name, pose: {x, y, yaw}} and a zone {name, kind, speed_limit, polygon} as the
+// routes take them (map frame, m, rad, m/s); other keys are refused. Ids and map are left 0.
+nav::Result<maps::DestinationRecord> DestinationFromJson(const nlohmann::json& j);
+nav::Result<maps::ZoneRecord> ZoneFromJson(const nlohmann::json& j);
+
+// The destination and zone part of an editor save, from a request body:
+//   "destinations": [{"id"?, "name", "pose"}]   with an id: replaces that one; without: added
+//   "zones": [{"id"?, "name", "kind", "speed_limit", "polygon"}]                  the same
+//   "delete_destinations": [id, ...], "delete_zones": [id, ...]
+// Absent keys change nothing. Errors are invalid_argument naming the item ("zones[1]: ...").
+// The version part (parent, edits, note) is the caller's.
+nav::Result<maps::MapChanges> PlaceChangesFromJson(const nlohmann::json& body);
 
 }  // namespace autochair::server::api

@@ -44,6 +44,19 @@ nlohmann::json Schemas() {
            {"note", kString}},
           {"name", "yaml", "image_base64"});
   const nlohmann::json value = {{"type", "string"}, {"enum", {"free", "occupied", "unknown"}}};
+  s["Destination"] = Obj({{"name", kString}, {"pose", Ref("Pose")}}, {"name", "pose"});
+  s["Zone"] = Obj({{"name", kString},
+                   {"kind", {{"type", "string"}, {"enum", {"keep_out", "slow"}}}},
+                   {"speed_limit", kNumber},
+                   {"polygon", ArrayOf(point)}},
+                  {"name", "kind", "polygon"});
+  // Destination and zone changes saved with a version (with an id: replaces that record).
+  const nlohmann::json with_id = Obj({{"id", kInteger}});
+  const nlohmann::json place_changes = {
+      {"destinations", ArrayOf({{"allOf", {Ref("Destination"), with_id}}})},
+      {"zones", ArrayOf({{"allOf", {Ref("Zone"), with_id}}})},
+      {"delete_destinations", ArrayOf(kInteger)},
+      {"delete_zones", ArrayOf(kInteger)}};
   s["MapEdit"] = Obj(
       {{"parent", kInteger},
        {"note", kString},
@@ -60,12 +73,14 @@ nlohmann::json Schemas() {
              {"points", ArrayOf(point)}},
             {"shape", "value"}))}},
       {"parent", "edits"});
-  s["Destination"] = Obj({{"name", kString}, {"pose", Ref("Pose")}}, {"name", "pose"});
-  s["Zone"] = Obj({{"name", kString},
-                   {"kind", {{"type", "string"}, {"enum", {"keep_out", "slow"}}}},
-                   {"speed_limit", kNumber},
-                   {"polygon", ArrayOf(point)}},
-                  {"name", "kind", "polygon"});
+  for (const auto& [k, v] : place_changes.items()) s["MapEdit"]["properties"][k] = v;
+  s["MapChanges"] = s["MapEdit"];
+  s["MapChanges"].erase("required");
+  s["MapChanges"]["description"] =
+      "all or nothing; a new version only when edits are given (then parent is required)";
+  s["MapChangesResult"] = Obj({{"version", Ref("MapVersion")},
+                               {"destinations", ArrayOf(Ref("Destination"))},
+                               {"zones", ArrayOf(Ref("Zone"))}});
   const nlohmann::json stop = Obj({{"destination", kString}, {"pose", Ref("Pose")}});
   s["GoalRequest"] =
       Obj({{"destination", kString}, {"pose", Ref("Pose")}, {"waypoints", ArrayOf(stop)}});
@@ -142,7 +157,14 @@ nlohmann::json ApiServer::OpenApi() const {
       {"summary",
        "WebSocket (subprotocol autochair.v1): envelope {op, id, topic, msg}; server sends "
        "hello, clients subscribe/unsubscribe topics with msg.throttle_ms; map and "
-       "local_costmap arrive as binary frames (4-byte length, JSON header, PNG)"},
+       "local_costmap arrive as binary frames (4-byte length, JSON header, PNG); door: the "
+       "detected door {left, right, width_m}; obstacles: people the tracker follows {x, y, vx, "
+       "vy, radius} and the frame's obstacle points the map does not explain [[x, y], ...]; "
+       "status and pose are sent from each tick's early sample, taken after localization and "
+       "before perception and navigation, so status carries the navigation fields (mission, "
+       "goal, gate, control, costmaps_stale) of the previous tick, what is in force at that "
+       "moment, and loop.sample_ms (the tick's start to the sample, ms); the other topics are "
+       "sent once the tick has finished"},
       {"tags", {"telemetry"}},
       {"operationId", "get/api/v1/ws"},
       {"x-topics", topics},

@@ -33,6 +33,44 @@ nav::Result<maps::MapServerMode> ModeParam(const RouteRequest& r) {
   return BadRequest("mode must be trinary, scale or raw");
 }
 
+// The editor's save, in one transaction: destination and zone changes (PlaceChangesFromJson)
+// and, when the body has edits (required with `need_version`), a new version made by applying
+// them to `parent`. Any failure writes nothing.
+nav::Result<maps::AppliedMapChanges> SaveChanges(const ApiServer& a, const RouteRequest& r,
+                                                 bool need_version) {
+  auto map = IdParam(r, "map");
+  if (!map.ok()) return map.status();
+  auto body = ParseJsonObject(r.http, {"parent", "edits", "note", "destinations", "zones",
+                                       "delete_destinations", "delete_zones"});
+  if (!body.ok()) return body.status();
+  auto changes = PlaceChangesFromJson(*body);
+  if (!changes.ok()) return changes.status();
+  if (body->contains("note") && !(*body)["note"].is_string()) {
+    return BadRequest("note must be a string");
+  }
+  if (need_version || body->contains("edits")) {
+    if (!body->contains("parent") || !(*body)["parent"].is_number_integer()) {
+      return BadRequest("parent must be a version id");
+    }
+    const std::int64_t parent = (*body)["parent"].get<std::int64_t>();
+    auto info = a.store().GetVersion(*map, parent);
+    if (!info.ok()) return info.status();
+    auto grid = a.store().LoadGrid(parent);
+    if (!grid.ok()) return grid.status();
+    auto edited = ApplyMapEdits(*grid, body->value("edits", nlohmann::json()));
+    if (!edited.ok()) return edited.status();
+    changes->version =
+        maps::MapChanges::NewVersion{std::move(edited).value(), parent, body->value("note", "")};
+  } else if (body->contains("parent") || body->contains("note")) {
+    return BadRequest("parent and note describe a new version: they need edits");
+  }
+  auto applied = a.store().ApplyChanges(*map, *changes, r.caller.name());
+  if (applied.ok() && (!changes->zones.empty() || !changes->deleted_zones.empty())) {
+    a.RefreshZonesIfActive(*map);
+  }
+  return applied;
+}
+
 }  // namespace
 
 void AddMapRoutes(Router& router, const ApiServer& api) {
@@ -138,26 +176,26 @@ void AddMapRoutes(Router& router, const ApiServer& api) {
               }});
   router.Add({http::verb::post, "/api/v1/maps/{map}/versions", Role::kOperator,
               "Create a version from edit operations on a parent version (paint cells, line, "
-              "rectangle or polygon as free, occupied or unknown)",
+              "rectangle or polygon as free, occupied or unknown), with optional destination and "
+              "zone changes saved in the same transaction",
               "maps", "MapEdit", "MapVersion", [a](const RouteRequest& r) {
-                auto map = IdParam(r, "map");
-                if (!map.ok()) return ErrorResponse(r.http, map.status());
-                auto body = ParseJsonObject(r.http, {"parent", "edits", "note"});
-                if (!body.ok()) return ErrorResponse(r.http, body.status());
-                if (!body->contains("parent") || !(*body)["parent"].is_number_integer()) {
-                  return ErrorResponse(r.http, BadRequest("parent must be a version id"));
-                }
-                const std::int64_t parent = (*body)["parent"].get<std::int64_t>();
-                auto info = a->store().GetVersion(*map, parent);
-                if (!info.ok()) return ErrorResponse(r.http, info.status());
-                auto grid = a->store().LoadGrid(parent);
-                if (!grid.ok()) return ErrorResponse(r.http, grid.status());
-                auto edited = ApplyMapEdits(*grid, body->value("edits", nlohmann::json()));
-                if (!edited.ok()) return ErrorResponse(r.http, edited.status());
-                auto version = a->store().AddVersion(*map, *edited, "edit", r.caller.name(), parent,
-                                                     body->value("note", ""));
-                if (!version.ok()) return ErrorResponse(r.http, version.status());
-                return JsonResponse(r.http, http::status::created, ToJson(*version));
+                auto saved = SaveChanges(*a, r, true);
+                if (!saved.ok()) return ErrorResponse(r.http, saved.status());
+                return JsonResponse(r.http, http::status::created, ToJson(*saved->version));
+              }});
+  router.Add({http::verb::post, "/api/v1/maps/{map}/changes", Role::kOperator,
+              "Save the editor's changes at once: destinations and zones added, replaced or "
+              "deleted, and a new version when edits are given; all or nothing (201 with a new "
+              "version, else 200)",
+              "maps", "MapChanges", "MapChangesResult", [a](const RouteRequest& r) {
+                auto saved = SaveChanges(*a, r, false);
+                if (!saved.ok()) return ErrorResponse(r.http, saved.status());
+                const bool made = saved->version.has_value();
+                return JsonResponse(
+                    r.http, made ? http::status::created : http::status::ok,
+                    {{"version", made ? ToJson(*saved->version) : nlohmann::json(nullptr)},
+                     {"destinations", ToJsonList(saved->destinations)},
+                     {"zones", ToJsonList(saved->zones)}});
               }});
   router.Add({http::verb::get, "/api/v1/maps/{map}/versions/{version}", Role::kViewer,
               "One version's metadata", "maps", "", "MapVersion", [a](const RouteRequest& r) {

@@ -2,6 +2,7 @@
 #include "server/api/api_error.h"
 #include "server/api/api_json.h"
 #include "server/api/api_server.h"
+#include "server/api/map_edits.h"
 
 namespace autochair::server::api {
 
@@ -23,33 +24,22 @@ nav::Result<nav::Pose2> PoseFrom(const nlohmann::json& j, const std::string& key
 
 nav::Result<maps::DestinationRecord> DestinationFrom(const RouteRequest& r, std::int64_t map,
                                                      std::int64_t id) {
-  auto body = ParseJsonObject(r.http, {"name", "pose"});
+  auto body = ParseJsonObject(r.http);
   if (!body.ok()) return body.status();
-  auto name = StringField(*body, "name");
-  if (!name.ok()) return name.status();
-  auto pose = PoseFrom(*body, "pose");
-  if (!pose.ok()) return pose.status();
-  return maps::DestinationRecord{id, map, *name, *pose};
+  auto d = DestinationFromJson(*body);
+  if (!d.ok()) return d.status();
+  d->id = id;
+  d->map_id = map;
+  return d;
 }
 
 nav::Result<maps::ZoneRecord> ZoneFrom(const RouteRequest& r, std::int64_t map, std::int64_t id) {
-  auto body = ParseJsonObject(r.http, {"name", "kind", "speed_limit", "polygon"});
+  auto body = ParseJsonObject(r.http);
   if (!body.ok()) return body.status();
-  auto name = StringField(*body, "name");
-  if (!name.ok()) return name.status();
-  auto kind = StringField(*body, "kind");
-  if (!kind.ok()) return kind.status();
-  auto speed = NumberField(*body, "speed_limit", 0.0);
-  if (!speed.ok()) return speed.status();
-  maps::ZoneRecord z{id, map, *name, *kind, *speed, {}};
-  const auto polygon = body->value("polygon", nlohmann::json());
-  if (!polygon.is_array()) return BadRequest("polygon must be an array of [x, y]");
-  for (const auto& p : polygon) {
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      return BadRequest("polygon must be an array of [x, y]");
-    }
-    z.polygon.emplace_back(p[0].get<double>(), p[1].get<double>());
-  }
+  auto z = ZoneFromJson(*body);
+  if (!z.ok()) return z.status();
+  z->id = id;
+  z->map_id = map;
   return z;
 }
 

@@ -167,6 +167,36 @@ nlohmann::json DoorMessage(const Snapshot& snapshot) {
   return j;
 }
 
+nlohmann::json ObstaclesMessage(const Snapshot& snapshot) {
+  nlohmann::json j = Envelope(snapshot);
+  const NavStatus& n = snapshot.state.nav;
+  const auto cm = [](double v) { return std::round(v * 100.0) / 100.0; };
+  nlohmann::json moving = nlohmann::json::array();
+  for (const auto& m : n.moving_obstacles) {
+    moving.push_back({{"x", cm(m.position.x())},
+                      {"y", cm(m.position.y())},
+                      {"vx", cm(m.velocity.x())},
+                      {"vy", cm(m.velocity.y())},
+                      {"radius", cm(m.radius)},
+                      {"stamp", Seconds(m.stamp)}});
+  }
+  j["moving"] = moving;
+  nlohmann::json points = nlohmann::json::array();
+  std::size_t total = 0;
+  if (n.obstacle_points) {
+    total = n.obstacle_points->size();
+    // Evenly thinned when there are too many: the picture stays, the message stays small.
+    const std::size_t step = (total + kMaxObstaclePoints - 1) / kMaxObstaclePoints;
+    for (std::size_t i = 0; i < total; i += step) {
+      const Eigen::Vector2d& p = (*n.obstacle_points)[i];
+      points.push_back({cm(p.x()), cm(p.y())});
+    }
+  }
+  j["points"] = points;
+  j["points_total"] = total;
+  return j;
+}
+
 nlohmann::json EventsMessage(const Snapshot& snapshot, std::int64_t after_total) {
   nlohmann::json j = Envelope(snapshot);
   const NavStatus& n = snapshot.state.nav;

@@ -21,6 +21,11 @@ nlohmann::json PathMessage(const Snapshot& snapshot);
 nlohmann::json ScanMessage(const Snapshot& snapshot);
 nlohmann::json GoalMessage(const Snapshot& snapshot);
 nlohmann::json DoorMessage(const Snapshot& snapshot);
+// What the chair avoids: the people (moving obstacles) the tracker follows, as discs with a
+// velocity {x, y, vx, vy, radius} (map frame, m, m/s, at "stamp"), and the newest frame's
+// obstacle points the map does not explain, [x, y] rounded to 1 cm, at most kMaxObstaclePoints.
+inline constexpr std::size_t kMaxObstaclePoints = 2000;
+nlohmann::json ObstaclesMessage(const Snapshot& snapshot);
 // The navigator's events newer than `after_total` (events_total counts them all).
 nlohmann::json EventsMessage(const Snapshot& snapshot, std::int64_t after_total);
 

@@ -18,9 +18,9 @@ namespace websocket = beast::websocket;
 using SteadyClock = std::chrono::steady_clock;
 
 const std::vector<std::string>& WsTopics() {
-  static const std::vector<std::string> topics = {"status",        "pose",    "path", "scan",
-                                                  "local_costmap", "map",     "goal", "door",
-                                                  "events",        "progress"};
+  static const std::vector<std::string> topics = {"status",        "pose",     "path",     "scan",
+                                                  "local_costmap", "map",      "goal",     "door",
+                                                  "events",        "progress", "obstacles"};
   return topics;
 }
 
@@ -246,8 +246,19 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   bool open_ = false;
 };
 
-WsHub::WsHub(boost::asio::io_context& ioc, const ApiOptions& options, MetricsRegistry& metrics)
-    : ioc_(ioc), options_(options), metrics_(metrics), strand_(boost::asio::make_strand(ioc)) {
+WsHub::WsHub(boost::asio::io_context& /*ioc*/, const ApiOptions& options, MetricsRegistry& metrics,
+             const ThreadPriority& priority)
+    : options_(options),
+      metrics_(metrics),
+      io_(std::make_unique<boost::asio::io_context>(1)),
+      work_(boost::asio::make_work_guard(*io_)),
+      strand_(boost::asio::make_strand(*io_)),
+      thread_([this, priority] {
+        if (nav::Status s = SetThreadPriority(priority); !s.ok()) {
+          LOG_WARNING("ws") << "telemetry thread: " << s.message();
+        }
+        io_->run();
+      }) {
   metrics_.Describe("autochair_ws_clients", "gauge", "WebSocket clients connected");
   metrics_.Describe("autochair_ws_dropped_messages_total", "counter",
                     "telemetry messages dropped from slow WebSocket clients' queues");
@@ -255,8 +266,26 @@ WsHub::WsHub(boost::asio::io_context& ioc, const ApiOptions& options, MetricsReg
   metrics_.Add("autochair_ws_dropped_messages_total", {}, 0);
 }
 
+WsHub::~WsHub() { StopThread(); }
+
+void WsHub::StopThread() {
+  work_.reset();
+  io_->stop();
+  if (thread_.joinable() && thread_.get_id() != std::this_thread::get_id()) thread_.join();
+}
+
 void WsHub::Accept(beast::tcp_stream stream, Request request, std::string account) {
-  std::make_shared<WsSession>(std::move(stream), *this, std::move(account))
+  // The connection moves from the HTTP threads to the hub's: same socket, new executor.
+  beast::error_code ec;
+  auto& socket = stream.socket();
+  const auto protocol = socket.local_endpoint(ec).protocol();
+  if (ec) return;
+  const auto fd = socket.release(ec);
+  if (ec) return;
+  beast::tcp_stream moved(boost::asio::make_strand(*io_));
+  moved.socket().assign(protocol, fd, ec);
+  if (ec) return;
+  std::make_shared<WsSession>(std::move(moved), *this, std::move(account))
       ->Start(std::move(request));
 }
 
@@ -289,6 +318,13 @@ void WsHub::CloseAll() {
     }
   }
   for (auto& s : all) s->Close();
+  // The close handshakes run on the hub's thread; then it stops.
+  const auto give_up = SteadyClock::now() + std::chrono::seconds(1);
+  const bool on_hub_thread = thread_.get_id() == std::this_thread::get_id();
+  while (!on_hub_thread && clients() > 0 && SteadyClock::now() < give_up && !io_->stopped()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  StopThread();
 }
 
 std::vector<WsFrame> WsHub::Latest(const std::string& topic) const {
@@ -304,11 +340,25 @@ void WsHub::Publish(std::shared_ptr<const Snapshot> snapshot) {
     if (broadcast_queued_) return;
     broadcast_queued_ = true;
   }
-  boost::asio::post(strand_, [self = shared_from_this()] { self->Broadcast(); });
+  // `this`, not a shared pointer: the hub joins its thread before it goes, and a handler still
+  // queued then is dropped unrun (a shared pointer in it would keep the hub alive forever).
+  boost::asio::post(strand_, [this] { Broadcast(); });
+}
+
+void WsHub::PublishSample(std::shared_ptr<const Snapshot> sample, double sample_ms) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_sample_ = std::move(sample);
+    pending_sample_ms_ = sample_ms;
+    if (sample_queued_) return;
+    sample_queued_ = true;
+  }
+  // Posted before the tick's end-of-tick snapshot, so it runs first (the strand keeps order).
+  boost::asio::post(strand_, [this] { BroadcastSample(); });
 }
 
 void WsHub::PublishMessage(const std::string& topic, const nlohmann::json& msg) {
-  boost::asio::post(strand_, [self = shared_from_this(), topic, msg] {
+  boost::asio::post(strand_, [self = this, topic, msg] {
     std::vector<WsFrame> frames = {TextFrame(topic, msg)};
     {
       std::lock_guard<std::mutex> lock(self->mutex_);
@@ -328,9 +378,13 @@ void WsHub::Broadcast() {
   if (!snap) return;
   const Snapshot* prev = previous_.get();
   const RuntimeState& s = snap->state;
+  // Status and pose go out first, on their own: every tick has them and clients steer by them,
+  // so they must not wait behind the scan's JSON or PNG encoding below. Not when this tick's
+  // early sample (or a newer one, if this snapshot waited) has sent them: once per tick, and
+  // never older after newer.
+  if (sample_tick_ < s.tick) OfferStatusAndPose(*snap, std::nullopt);
+
   std::map<std::string, std::vector<WsFrame>> frames;
-  frames["status"] = {TextFrame("status", StatusJson(*snap))};
-  frames["pose"] = {TextFrame("pose", PoseMessage(*snap))};
   if (!prev || prev->state.nav.path != s.nav.path)
     frames["path"] = {TextFrame("path", PathMessage(*snap))};
   if (!prev || prev->state.perception != s.perception) {
@@ -351,6 +405,8 @@ void WsHub::Broadcast() {
     last_door_ = door_key;
     frames["door"] = {TextFrame("door", DoorMessage(*snap))};
   }
+  if (!prev || prev->state.nav.obstacle_points != s.nav.obstacle_points)
+    frames["obstacles"] = {TextFrame("obstacles", ObstaclesMessage(*snap))};
   if (s.nav.events_total != events_sent_) {
     frames["events"] = {TextFrame("events", EventsMessage(*snap, events_sent_))};
     events_sent_ = s.nav.events_total;
@@ -374,6 +430,7 @@ void WsHub::Broadcast() {
   }
   previous_ = snap;
 
+  if (frames.empty()) return;
   std::vector<WsFrame> all;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -391,6 +448,31 @@ void WsHub::Broadcast() {
     }
   }
   Offer(std::move(all));
+}
+
+void WsHub::BroadcastSample() {
+  std::shared_ptr<const Snapshot> sample;
+  double sample_ms = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sample = std::move(pending_sample_);
+    sample_ms = pending_sample_ms_;
+    sample_queued_ = false;
+  }
+  if (!sample || sample->state.tick <= sample_tick_) return;
+  sample_tick_ = sample->state.tick;
+  OfferStatusAndPose(*sample, sample_ms);
+}
+
+void WsHub::OfferStatusAndPose(const Snapshot& snap, std::optional<double> sample_ms) {
+  nlohmann::json status = StatusJson(snap);
+  if (sample_ms) status["loop"]["sample_ms"] = *sample_ms;
+  std::vector<WsFrame> frames = {TextFrame("status", status), TextFrame("pose", PoseMessage(snap))};
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const WsFrame& f : frames) latest_[f.topic] = {f};
+  }
+  Offer(std::move(frames));
 }
 
 void WsHub::Offer(std::vector<WsFrame> frames) {

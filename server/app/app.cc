@@ -19,6 +19,7 @@
 #include "server/config/config.h"
 #include "server/http/http_listener.h"
 #include "server/http/static_site.h"
+#include "server/runtime/devices.h"
 #include "server/runtime/realtime_runner.h"
 #include "server/runtime/runtime.h"
 #include "server/runtime/stack.h"
@@ -143,6 +144,8 @@ int Serve(const Config& config, const std::string& record_dir) {
   Runtime runtime(config.runtime, clock);
   auto devices = BuildStack(config, runtime, clock.Now());
   if (!devices.ok()) return Fail(devices.status().message(), 1);
+  // Ticking on the wall clock: the simulated camera renders on its own thread, like a real one.
+  UseAsyncSimCamera(**devices, config.sim);
 
   if (!record_dir.empty()) {
     auto recorder = RecorderStage::Create(record_dir);
@@ -169,6 +172,9 @@ int Serve(const Config& config, const std::string& record_dir) {
   if (auto s = api.LoadActiveMap("startup"); !s.ok()) {
     LOG_WARNING("storage") << "active map not loaded: " << s.message();
   }
+  runtime.set_sample_listener([&](std::shared_ptr<const Snapshot> sample, double sample_ms) {
+    api.OnSample(std::move(sample), sample_ms);
+  });
   RealtimeRunner runner(runtime);
   runner.set_after_tick([&] { api.OnTick(runtime.snapshot()); });
   runner.Start();

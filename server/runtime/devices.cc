@@ -3,6 +3,7 @@
 #include "hw/replay/replay_camera.h"
 #include "hw/serial/serial_drive.h"
 #include "hw/sim/sim_devices.h"
+#include "server/runtime/async_sim_camera.h"
 
 namespace autochair::server {
 
@@ -29,6 +30,14 @@ nav::Result<std::shared_ptr<Devices>> OpenDevices(const Config& config, nav::Tim
     devices->drive = std::move(serial).value();
   }
   return devices;
+}
+
+bool UseAsyncSimCamera(Devices& devices, const hw::sim::SimulatorOptions& sim,
+                       const ThreadPriority& priority) {
+  if (!devices.simulator || !dynamic_cast<hw::sim::SimCamera*>(devices.camera.get())) return false;
+  devices.camera = std::make_unique<AsyncSimCamera>(*devices.simulator, sim.camera_hz,
+                                                    static_cast<std::uint64_t>(sim.seed), priority);
+  return true;
 }
 
 }  // namespace autochair::server

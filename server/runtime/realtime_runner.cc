@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "nav/core/log.h"
+
 namespace autochair::server {
 
 void RealtimeRunner::Start() {
@@ -23,6 +25,9 @@ void RealtimeRunner::Stop() {
 }
 
 void RealtimeRunner::Loop() {
+  if (nav::Status s = SetThreadPriority(priority_); !s.ok()) {
+    LOG_WARNING("runtime") << "tick thread: " << s.message();
+  }
   using SteadyClock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<SteadyClock::duration>(runtime_.period());
   auto deadline = SteadyClock::now();

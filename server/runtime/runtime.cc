@@ -1,7 +1,5 @@
 #include "server/runtime/runtime.h"
 
-#include <chrono>
-
 #include "nav/core/log.h"
 
 namespace autochair::server {
@@ -66,7 +64,11 @@ void Runtime::Tick() {
   tick.period = period_;
   tick.tick = state_.tick;
   tick.map_update = state_.tick % options_.ticks_per_map_update() == 0;
-  for (auto& stage : stages_) stage->Step(tick, state_);
+  for (std::size_t i = 0; i < stages_.size(); ++i) {
+    if (sample_point_ == i) PublishSample(started);
+    stages_[i]->Step(tick, state_);
+  }
+  if (sample_point_ == stages_.size()) PublishSample(started);
   ++state_.tick;
 
   const double ms =
@@ -77,6 +79,16 @@ void Runtime::Tick() {
   auto snapshot = std::make_shared<const Snapshot>(Snapshot{state_, loop_});
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   snapshot_ = std::move(snapshot);
+}
+
+void Runtime::PublishSample(std::chrono::steady_clock::time_point started) {
+  if (!sample_listener_) return;
+  auto sample = std::make_shared<Snapshot>(Snapshot{state_, loop_});
+  // Numbered as the tick's end-of-tick snapshot will be, so both carry the same "tick".
+  ++sample->state.tick;
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  sample_listener_(std::move(sample), ms);
 }
 
 std::shared_ptr<const Snapshot> Runtime::snapshot() const {

@@ -4,9 +4,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hw/camera_interface.h"
 #include "hw/drive_types.h"
+#include "nav/core/moving_obstacle.h"
 #include "nav/core/odometry.h"
 #include "nav/core/pose2.h"
 #include "nav/core/rgbd_frame.h"
@@ -49,6 +51,10 @@ struct NavStatus {
   std::shared_ptr<const nav::costmap::Costmap> local_costmap;
   std::shared_ptr<const nav::costmap::Costmap> global_costmap;
   DoorStatus door;  // the door traversal's, when one ran
+  // People walking, as the tracker follows them (what the controller avoids), and the newest
+  // frame's obstacle points that the map does not explain (map frame, m; new each frame).
+  std::vector<nav::MovingObstacle> moving_obstacles;
+  std::shared_ptr<const std::vector<Eigen::Vector2d>> obstacle_points;
 };
 
 // Everything the stack knows, owned by the tick thread. Stages read and write it in order during

@@ -2,11 +2,23 @@
 // embedded default config: the simulated chair, ticking on the wall clock) on a loopback port
 // with a temporary data folder, then loads it in three phases of --seconds each, one after
 // another: GET /livez on 16 keep-alive connections, GET /api/v1/status with a token on 4, and
-// 50 WebSocket clients subscribed to `pose` and `status` at 10 Hz. The clients run on one
-// thread of their own, so they share the machine with the server as a tablet would not: the
-// figures are a lower bound. WebSocket latency runs from the tick's start (`msg.t`, steady
-// clock) to receipt, so it includes the tick's own work (with the simulator: rendering the
-// camera); the table also shows what is left after the tick (status carries its duration).
+// 50 WebSocket clients subscribed to `pose` and `status` at 10 Hz.
+// As in autochaird: the tick runs real-time (RealtimeRunner), the simulated camera renders on
+// its own thread like a real camera driver (UseAsyncSimCamera: the tick takes the newest
+// finished frame), the WebSocket hub sends from its own thread, and status and pose go out
+// from each tick's early sample, taken once the devices, odometry and localization have run
+// and before perception and navigation (Runtime::set_sample_listener). So status carries the
+// navigation fields of the previous tick (what is in force at that moment); the other topics
+// still come from the end-of-tick snapshot.
+// ws_latency_p99_ms runs from the tick's start (`msg.t`: the clock the tick read before any
+// stage ran, steady clock; the sample's pose is from the odometry read then) to the moment a
+// client's read completes, so it includes the stages before the sample and the fan-out. The
+// table also shows what is left after the sample (status carries the tick's start to the
+// sample as loop.sample_ms; without a sample, the tick's duration). The 50 clients share one
+// thread that only stores what it reads (parsed after the run), at the hub's priority: they
+// stand for tablets with CPUs of their own, so their scheduling on this shared machine should
+// not count as the server's latency. The clients still share the machine's cores with the
+// server.
 #include <stdlib.h>
 
 #include <atomic>
@@ -33,6 +45,7 @@
 #include "nav/core/clock.h"
 #include "server/api/api_server.h"
 #include "server/http/http_listener.h"
+#include "server/runtime/devices.h"
 #include "server/runtime/realtime_runner.h"
 #include "server/runtime/runtime.h"
 #include "server/runtime/stack.h"
@@ -88,6 +101,8 @@ class InProcessServer {
     auto devices = server::BuildStack(config, s->runtime_, s->clock_.Now());
     if (!devices.ok()) return devices.status();
     s->devices_ = *devices;
+    // As autochaird runs it: the simulated camera renders on its own thread, like a real one.
+    server::UseAsyncSimCamera(*s->devices_, config.sim);
     auto db = maps::Database::Open(s->data_.path() + "/autochair.db", maps::BundledMigrations());
     if (!db.ok()) return db.status();
     s->db_ = std::move(db).value();
@@ -103,6 +118,11 @@ class InProcessServer {
     if (!listener.ok()) return listener.status();
     s->listener_ = *listener;
     // A fresh database has no active map (autochaird's LoadActiveMap would find none).
+    // Status and pose go out from each tick's early sample, as in autochaird.
+    s->runtime_.set_sample_listener(
+        [raw = s.get()](std::shared_ptr<const server::Snapshot> sample, double sample_ms) {
+          raw->api_->OnSample(std::move(sample), sample_ms);
+        });
     s->runner_ = std::make_unique<server::RealtimeRunner>(s->runtime_);
     s->runner_->set_after_tick([raw = s.get()] { raw->api_->OnTick(raw->runtime_.snapshot()); });
     s->runner_->Start();
@@ -312,7 +332,14 @@ class WsClient {
 
   void OnMessage(SteadyClock::time_point received) {
     if (ws_.got_binary()) return;
-    const auto j = nlohmann::json::parse(beast::buffers_to_string(buffer_.data()), nullptr, false);
+    std::string text = beast::buffers_to_string(buffer_.data());
+    if (subscribed_) {
+      // Telemetry is only kept here and parsed after the run, so 50 clients on one thread
+      // read every message at once instead of queueing behind each other's JSON parsing.
+      if (window_.Contains(received)) received_.push_back({received, std::move(text)});
+      return;
+    }
+    const auto j = nlohmann::json::parse(text, nullptr, false);
     const std::string op = j.is_object() ? j.value("op", "") : "";
     if (op == "hello") {
       subscribe_ = nlohmann::json{{"op", "subscribe"},
@@ -328,19 +355,38 @@ class WsClient {
       });
     } else if (op == "ack") {
       subscribed_ = true;
-    } else if (op == "message" && window_.Contains(received)) {
-      const auto& msg = j["msg"];
-      if (!msg.is_object() || !msg.contains("t") || !msg["t"].is_number()) return;
-      ++in_window_;
-      const double now_s = std::chrono::duration<double>(received.time_since_epoch()).count();
-      const double latency = (now_s - msg["t"].get<double>()) * 1000.0;
-      latency_ms_.push_back(latency);
-      // Status carries the tick's own duration: what is left is the server's delivery.
-      if (j.value("topic", "") == "status" && msg.contains("loop")) {
-        after_tick_ms_.push_back(latency - msg["loop"].value("last_tick_ms", 0.0));
-      }
     }
   }
+
+ public:
+  // Times the telemetry kept in the window (after the run, off the I/O thread).
+  void Analyse() {
+    for (const Received& r : received_) {
+      const auto j = nlohmann::json::parse(r.text, nullptr, false);
+      if (!j.is_object() || j.value("op", "") != "message") continue;
+      const auto& msg = j["msg"];
+      if (!msg.is_object() || !msg.contains("t") || !msg["t"].is_number()) continue;
+      ++in_window_;
+      const double now_s = std::chrono::duration<double>(r.at.time_since_epoch()).count();
+      const double latency = (now_s - msg["t"].get<double>()) * 1000.0;
+      latency_ms_.push_back(latency);
+      // Status says how long the tick worked before it was published (to the early sample,
+      // or the whole tick without one): what is left is the server's delivery.
+      if (j.value("topic", "") == "status" && msg.contains("loop")) {
+        const auto& loop = msg["loop"];
+        const double before_ms = loop.contains("sample_ms") ? loop.value("sample_ms", 0.0)
+                                                            : loop.value("last_tick_ms", 0.0);
+        after_tick_ms_.push_back(latency - before_ms);
+      }
+    }
+    received_.clear();
+  }
+
+ private:
+  struct Received {
+    SteadyClock::time_point at;
+    std::string text;
+  };
 
   void Failed() {
     if (!stopping_) failed_ = true;
@@ -357,6 +403,7 @@ class WsClient {
   bool stopping_ = false;
   bool failed_ = false;  // closed or refused before we stopped it
   std::atomic<bool> subscribed_{false};
+  std::vector<Received> received_;  // telemetry received in the window, not parsed yet
   std::int64_t in_window_ = 0;
   std::vector<double> latency_ms_;
   std::vector<double> after_tick_ms_;
@@ -379,7 +426,12 @@ WsPhase LoadWebSockets(const InProcessServer& server, double seconds, int thrott
     clients.push_back(std::make_unique<WsClient>(io, server.token(), throttle_ms, window));
     clients.back()->Start(server.endpoint());
   }
-  std::thread thread([&io] { io.run(); });
+  std::thread thread([&io] {
+    // The clients stand for tablets, which have CPUs of their own: on this shared machine they
+    // read at the priority the hub sends at, so their own scheduling is not counted as latency.
+    (void)server::SetThreadPriority(server::kTelemetryPriority);
+    io.run();
+  });
   auto count_subscribed = [&] {
     int n = 0;
     for (const auto& c : clients) n += c->subscribed();
@@ -406,6 +458,7 @@ WsPhase LoadWebSockets(const InProcessServer& server, double seconds, int thrott
   phase.seconds = seconds;
   phase.subscribed = count_subscribed();
   for (const auto& c : clients) {
+    c->Analyse();
     phase.served += c->Served();
     phase.messages += c->in_window();
     phase.latency_ms.insert(phase.latency_ms.end(), c->latency_ms().begin(), c->latency_ms().end());
@@ -504,7 +557,7 @@ nav::Result<BenchReport> RunServerSuite(const BenchContext& ctx) {
   row("status", kStatusConnections, &status);
   std::snprintf(line, sizeof line,
                 "  ws: %d/%d clients served, %.1f msg/s each (pose+status, throttle %d ms), "
-                "tick->receipt p50 %.2f ms p99 %.2f ms, after the tick's own work p99 %.2f ms\n",
+                "tick->receipt p50 %.2f ms p99 %.2f ms, after the sample p99 %.2f ms\n",
                 ws.served, kWsClients, per_client_hz, static_cast<int>(*throttle_ms),
                 Percentile(ws.latency_ms, 50), Percentile(ws.latency_ms, 99),
                 Percentile(ws.after_tick_ms, 99));

@@ -154,5 +154,121 @@ TEST_F(MapStoreTest, EveryChangeIsAudited) {
   EXPECT_TRUE(store_->Ping().ok());
 }
 
+// A save with a version, places and zones: everything lands, or (one bad item anywhere)
+// nothing does, not even an audit entry.
+class MapChangesTest : public MapStoreTest {
+ protected:
+  void SetUp() override {
+    MapStoreTest::SetUp();
+    auto map = store_->CreateMap("home", "alice");
+    ASSERT_TRUE(map.ok());
+    map_ = map->id;
+    auto v1 = store_->AddVersion(map_, RandomGrid(20, 10, 1), "import", "alice", std::nullopt, "");
+    ASSERT_TRUE(v1.ok());
+    v1_ = v1->id;
+    auto hall = store_->PutDestination({0, map_, "hall", nav::Pose2(1, 1, 0)}, "alice");
+    auto stairs =
+        store_->PutZone({0, map_, "stairs", "keep_out", 0.0, {{0, 0}, {1, 0}, {1, 1}}}, "alice");
+    ASSERT_TRUE(hall.ok() && stairs.ok());
+    hall_ = hall->id;
+    stairs_ = stairs->id;
+  }
+  // A new version, the hall renamed and moved, a kitchen added, the stairs zone replaced by a
+  // slow one.
+  MapChanges GoodChanges() const {
+    MapChanges c;
+    c.version = MapChanges::NewVersion{RandomGrid(20, 10, 2), v1_, "moved the sofa"};
+    c.destinations = {{hall_, map_, "front hall", nav::Pose2(1.5, 1, 0.2)},
+                      {0, map_, "kitchen", nav::Pose2(2, 3, 1.0)}};
+    c.deleted_zones = {stairs_};
+    c.zones = {{0, map_, "corridor", "slow", 0.4, {{0, 0}, {2, 0}, {2, 1}}}};
+    return c;
+  }
+  std::size_t AuditSize() const { return store_->ListAudit(1000)->size(); }
+
+  std::int64_t map_ = 0, v1_ = 0, hall_ = 0, stairs_ = 0;
+};
+
+TEST_F(MapChangesTest, AGoodSaveLandsWhole) {
+  auto applied = store_->ApplyChanges(map_, GoodChanges(), "bob");
+  ASSERT_TRUE(applied.ok()) << applied.status().ToString();
+  ASSERT_TRUE(applied->version.has_value());
+  EXPECT_EQ(applied->version->number, 2);
+  EXPECT_EQ(applied->version->parent_id, v1_);
+  EXPECT_EQ(applied->version->source, "edit");
+  EXPECT_EQ(applied->version->author, "bob");
+  EXPECT_EQ(*store_->LoadGrid(applied->version->id), RandomGrid(20, 10, 2));
+  ASSERT_EQ(applied->destinations.size(), 2u);
+  EXPECT_EQ(applied->destinations[0].id, hall_);
+  EXPECT_GT(applied->destinations[1].id, hall_);
+  auto places = store_->ListDestinations(map_);
+  ASSERT_EQ(places->size(), 2u);
+  EXPECT_EQ((*places)[0].name, "front hall");
+  EXPECT_DOUBLE_EQ((*places)[0].pose.x(), 1.5);
+  auto zones = store_->ListZones(map_);
+  ASSERT_EQ(zones->size(), 1u);
+  EXPECT_EQ((*zones)[0].name, "corridor");
+  EXPECT_DOUBLE_EQ((*zones)[0].speed_limit, 0.4);
+}
+
+TEST_F(MapChangesTest, AnyBadItemWritesNothing) {
+  const std::size_t audit = AuditSize();
+  const auto unchanged = [&] {
+    EXPECT_EQ(store_->ListVersions(map_)->size(), 1u);
+    auto places = store_->ListDestinations(map_);
+    ASSERT_EQ(places->size(), 1u);
+    EXPECT_EQ((*places)[0].name, "hall");
+    auto zones = store_->ListZones(map_);
+    ASSERT_EQ(zones->size(), 1u);
+    EXPECT_EQ((*zones)[0].name, "stairs");
+    EXPECT_EQ(AuditSize(), audit);
+  };
+  // Checked before the transaction: a zone with two corners.
+  MapChanges c = GoodChanges();
+  c.zones.push_back({0, map_, "bad", "keep_out", 0.0, {{0, 0}, {1, 0}}});
+  auto r = store_->ApplyChanges(map_, c, "bob");
+  EXPECT_EQ(r.status().code(), "invalid_argument");
+  EXPECT_THAT(r.status().message(), HasSubstr("zones[1]: polygon needs at least 3 corners"));
+  unchanged();
+  // Found inside the transaction, after the deletes and the first writes: a taken name,
+  // an unknown id, a parent from nowhere.
+  c = GoodChanges();
+  c.destinations.push_back({0, map_, "kitchen", nav::Pose2()});
+  r = store_->ApplyChanges(map_, c, "bob");
+  EXPECT_EQ(r.status().code(), "already_exists");
+  EXPECT_THAT(r.status().message(), HasSubstr("destinations[2]"));
+  unchanged();
+  c = GoodChanges();
+  c.deleted_destinations = {hall_ + 100};
+  EXPECT_EQ(store_->ApplyChanges(map_, c, "bob").status().code(), "not_found");
+  unchanged();
+  c = GoodChanges();
+  c.zones[0].id = stairs_ + 100;
+  EXPECT_EQ(store_->ApplyChanges(map_, c, "bob").status().code(), "not_found");
+  unchanged();
+  c = GoodChanges();
+  c.version->parent_id = v1_ + 100;
+  EXPECT_EQ(store_->ApplyChanges(map_, c, "bob").status().code(), "invalid_argument");
+  unchanged();
+  EXPECT_EQ(store_->ApplyChanges(map_ + 100, GoodChanges(), "bob").status().code(), "not_found");
+  unchanged();
+  // And the store still works afterwards (no transaction left open).
+  EXPECT_TRUE(store_->ApplyChanges(map_, GoodChanges(), "bob").ok());
+  EXPECT_EQ(store_->ListVersions(map_)->size(), 2u);
+}
+
+TEST_F(MapChangesTest, ADeletedNameCanBeReusedInTheSameSave) {
+  MapChanges c;
+  c.deleted_destinations = {hall_};
+  c.destinations = {{0, map_, "hall", nav::Pose2(4, 4, 0)}};
+  auto r = store_->ApplyChanges(map_, c, "bob");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_FALSE(r->version.has_value());
+  auto places = store_->ListDestinations(map_);
+  ASSERT_EQ(places->size(), 1u);
+  EXPECT_DOUBLE_EQ((*places)[0].pose.x(), 4.0);
+  EXPECT_EQ(store_->ListVersions(map_)->size(), 1u);
+}
+
 }  // namespace
 }  // namespace autochair::maps

@@ -240,6 +240,7 @@ void NavStage::FeedPerception(const RuntimeState& state) {
       if (door_.active()) door_.OnFrame(frame, *pose);
       // Points beside the map's walls are the walls; the rest may be people walking.
       tracker_.Update(frame.stamp, local.points, *pose, frame.scan);
+      obstacle_points_ = std::make_shared<const std::vector<Eigen::Vector2d>>(local.points);
       local_.AddObservation(std::move(local));
       global_.AddObservation(std::move(global));
     }
@@ -365,6 +366,8 @@ void NavStage::Publish(const TickContext& tick, RuntimeState& state) {
   s.local_costmap = std::make_shared<const nav::costmap::Costmap>(local_.costmap());
   s.global_costmap = global_snapshot_;
   s.door = door_.status();
+  s.moving_obstacles = tracker_.Moving();
+  s.obstacle_points = obstacle_points_;
 }
 
 }  // namespace autochair::server

@@ -75,6 +75,7 @@ class NavStage final : public Stage {
 
   std::shared_ptr<const nav::perception::PerceptionFrame> last_perception_;
   std::optional<nav::Pose2> scan_pose_;  // the chair's map pose when last_perception_ was taken
+  std::shared_ptr<const std::vector<Eigen::Vector2d>> obstacle_points_;  // for telemetry
   std::shared_ptr<const nav::perception::Cells2D> last_memory_;
   PoseHistory pose_history_;          // map_T_base by odometry stamp
   std::uint64_t global_version_ = 0;  // bumps when the global costmap changed

@@ -158,6 +158,91 @@ TEST_F(ApiHandlerTest, MapsImportEditApproveActivateExport) {
             "invalid_argument");
 }
 
+// The editor's save is one request: a bad zone (or any bad item) anywhere in it leaves no new
+// version, no new place and no audit entry behind.
+TEST_F(ApiHandlerTest, SavingEditsPlacesAndZonesIsAllOrNothing) {
+  const auto [map, v1] = ImportSmallMap("home");
+  const std::string base = "/api/v1/maps/" + std::to_string(map);
+  Response hall = Call(verb::post, base + "/destinations", operator_,
+                       R"({"name":"hall","pose":{"x":0,"y":0}})");
+  ASSERT_EQ(hall.result(), http::status::created) << hall.body();
+  const std::int64_t hall_id = Json(hall)["id"];
+  const nlohmann::json square = {{0.0, 0.0}, {0.5, 0.0}, {0.5, 0.5}, {0.0, 0.5}};
+  nlohmann::json save = {
+      {"parent", v1},
+      {"note", "wall and places"},
+      {"edits",
+       {{{"shape", "rectangle"}, {"value", "occupied"}, {"min", {0.0, 0.0}}, {"max", {0.2, 0.2}}}}},
+      {"destinations",
+       {{{"id", hall_id}, {"name", "front hall"}, {"pose", {{"x", 0.1}, {"y", 0.2}}}},
+        {{"name", "kitchen"}, {"pose", {{"x", 0.5}, {"y", 0.5}, {"yaw", 1.0}}}}}},
+      {"zones", {{{"name", "stairs"}, {"kind", "keep_out"}, {"polygon", square}}}}};
+  const auto before = store_->ListAudit(1000)->size();
+  const auto unchanged = [&](const std::string& why) {
+    EXPECT_EQ(store_->ListVersions(map)->size(), 1u) << why;
+    auto places = store_->ListDestinations(map);
+    ASSERT_EQ(places->size(), 1u) << why;
+    EXPECT_EQ((*places)[0].name, "hall") << why;
+    EXPECT_TRUE(store_->ListZones(map)->empty()) << why;
+    EXPECT_EQ(store_->ListAudit(1000)->size(), before) << why;
+  };
+
+  nlohmann::json bad = save;
+  bad["zones"].push_back({{"name", "lava"}, {"kind", "keep_out"}, {"polygon", {{0, 0}, {1, 0}}}});
+  for (const std::string route : {"/versions", "/changes"}) {
+    Response res = Call(verb::post, base + route, operator_, bad.dump());
+    EXPECT_EQ(res.result(), http::status::bad_request) << route;
+    EXPECT_EQ(ErrorCode(res), "invalid_argument");
+    EXPECT_THAT(res.body(), HasSubstr("zones[1]: polygon needs at least 3 corners"));
+    unchanged(route + " with a bad zone");
+  }
+  // Failures only the database finds: a taken name, an unknown id.
+  bad = save;
+  bad["destinations"].push_back({{"name", "kitchen"}, {"pose", {{"x", 0}, {"y", 0}}}});
+  EXPECT_EQ(ErrorCode(Call(verb::post, base + "/changes", operator_, bad.dump())),
+            "already_exists");
+  unchanged("a taken name");
+  bad = save;
+  bad["delete_zones"] = {12345};
+  Response gone = Call(verb::post, base + "/changes", operator_, bad.dump());
+  EXPECT_EQ(gone.result(), http::status::not_found);
+  EXPECT_THAT(gone.body(), HasSubstr("delete_zones[0]"));
+  unchanged("an unknown zone");
+  bad = save;
+  bad["zones"][0]["colour"] = "red";
+  EXPECT_EQ(ErrorCode(Call(verb::post, base + "/changes", operator_, bad.dump())),
+            "invalid_argument");
+  bad = save;
+  bad.erase("edits");
+  EXPECT_THAT(Call(verb::post, base + "/changes", operator_, bad.dump()).body(),
+              HasSubstr("need edits"));
+  unchanged("unknown keys, a parent without edits");
+
+  // The good save lands whole: version, both places, the zone.
+  Response made = Call(verb::post, base + "/changes", operator_, save.dump());
+  ASSERT_EQ(made.result(), http::status::created) << made.body();
+  const auto j = Json(made);
+  EXPECT_EQ(j["version"]["parent"], v1);
+  EXPECT_EQ(j["version"]["note"], "wall and places");
+  EXPECT_EQ(j["destinations"][0]["id"], hall_id);
+  EXPECT_EQ(j["destinations"][1]["name"], "kitchen");
+  EXPECT_EQ(j["zones"][0]["name"], "stairs");
+  EXPECT_EQ(store_->ListVersions(map)->size(), 2u);
+  EXPECT_EQ(store_->ListDestinations(map)->size(), 2u);
+  EXPECT_EQ(store_->ListZones(map)->size(), 1u);
+  // Places alone: no new version (200).
+  const nlohmann::json places = {{"delete_destinations", {hall_id}},
+                                 {"delete_zones", {j["zones"][0]["id"]}}};
+  Response moved = Call(verb::post, base + "/changes", operator_, places.dump());
+  ASSERT_EQ(moved.result(), http::status::ok) << moved.body();
+  EXPECT_TRUE(Json(moved)["version"].is_null());
+  EXPECT_EQ(store_->ListVersions(map)->size(), 2u);
+  EXPECT_EQ(store_->ListDestinations(map)->size(), 1u);
+  EXPECT_TRUE(store_->ListZones(map)->empty());
+  EXPECT_EQ(Call(verb::post, base + "/changes", rider_, places.dump()).result(),
+            http::status::forbidden);
+}
+
 TEST_F(ApiHandlerTest, KeepoutZonesExportAsANav2Mask) {
   const auto [map, v1] = ImportSmallMap("home");
   const std::string zones = "/api/v1/maps/" + std::to_string(map) + "/zones";

@@ -5,6 +5,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <map>
 #include <thread>
 
 #include "server/http/http_listener.h"
@@ -194,6 +195,67 @@ TEST_F(ApiLoopbackTest, SubscribeThrottleAndUnsubscribe) {
   }
   // The subscribe reply sends the latest pose once; the throttled ticks send none.
   EXPECT_LE(after, 1);
+}
+
+TEST_F(ApiLoopbackTest, EarlySamplesSendStatusAndPoseOncePerTick) {
+  // As autochaird wires it: each tick's early sample goes to the API mid-tick.
+  runtime_->MarkSamplePoint();
+  runtime_->set_sample_listener([this](std::shared_ptr<const Snapshot> sample, double ms) {
+    api_->OnSample(std::move(sample), ms);
+  });
+  boost::asio::io_context io;
+  websocket::stream<beast::tcp_stream> ws(io);
+  ASSERT_EQ(OpenWs(ws, viewer_), 101);
+  EXPECT_EQ(ReadJson(ws)["op"], "hello");
+  ws.write(boost::asio::buffer(std::string(
+      R"({"op":"subscribe","id":1,"topics":["pose","status"],"msg":{"throttle_ms":0}})")));
+  EXPECT_EQ(ReadJson(ws)["op"], "ack");
+  std::map<std::int64_t, int> statuses, poses;
+  const std::int64_t first = runtime_->state().tick + 1;
+  // Tick by tick: a second status of a tick would arrive before the next tick's (the hub's
+  // strand keeps order), so reading up to each tick's status sees every duplicate.
+  for (int i = 0; i < 4; ++i) {
+    PublishTicks(1);
+    const std::int64_t tick = runtime_->state().tick;
+    while (statuses[tick] == 0) {
+      const auto m = ReadJson(ws);
+      if (m["op"] != "message") continue;
+      const std::int64_t t = m["msg"]["tick"];
+      if (m["topic"] == "status") {
+        ++statuses[t];
+        if (t >= first) {
+          EXPECT_TRUE(m["msg"]["loop"].contains("sample_ms")) << "tick " << t;
+        }
+      }
+      if (m["topic"] == "pose") ++poses[t];
+    }
+  }
+  for (std::int64_t t = first; t < first + 4; ++t) EXPECT_EQ(statuses[t], 1) << "tick " << t;
+  // Each pose follows its status (the last one may not have been read yet).
+  for (std::int64_t t = first; t < first + 3; ++t) EXPECT_EQ(poses[t], 1) << "tick " << t;
+}
+
+TEST_F(ApiLoopbackTest, ObstaclesAndDoorTopicsAnswerASubscriber) {
+  boost::asio::io_context io;
+  websocket::stream<beast::tcp_stream> ws(io);
+  ASSERT_EQ(OpenWs(ws, viewer_), 101);
+  const auto hello = ReadJson(ws);
+  const auto& topics = hello["msg"]["topics"];
+  EXPECT_NE(std::find(topics.begin(), topics.end(), "obstacles"), topics.end());
+  PublishTicks(1);
+  ws.write(boost::asio::buffer(
+      std::string(R"({"op":"subscribe","id":1,"topics":["obstacles","door"]})")));
+  EXPECT_EQ(ReadJson(ws)["op"], "ack");
+  // The latest of each at once (no stages here: nobody walking, no door).
+  std::map<std::string, nlohmann::json> got;
+  while (got.size() < 2) {
+    const auto m = ReadJson(ws);
+    ASSERT_EQ(m["op"], "message");
+    got[m["topic"]] = m["msg"];
+  }
+  EXPECT_TRUE(got["obstacles"]["moving"].is_array());
+  EXPECT_TRUE(got["obstacles"]["points"].is_array());
+  EXPECT_TRUE(got["door"]["door"].is_null());
 }
 
 TEST_F(ApiLoopbackTest, ASlowClientLosesOldTelemetryNotTheServer) {

@@ -94,6 +94,72 @@ TEST(RuntimeTest, SnapshotsAreImmutableAndStampedWithTheClock) {
   EXPECT_DOUBLE_EQ(nav::ToSeconds(rt.snapshot()->state.now), 3.1);
 }
 
+// Writes what it is and the tick it ran in: `field` names the part of the state it owns.
+class WritingStage : public Stage {
+ public:
+  WritingStage(std::string name, std::string RuntimeState::*field) : name_(name), field_(field) {}
+  std::string_view name() const override { return name_; }
+  void Step(const TickContext& tick, RuntimeState& state) override {
+    state.*field_ = name_ + std::to_string(tick.tick);
+  }
+
+ private:
+  std::string name_;
+  std::string RuntimeState::*field_;
+};
+
+TEST(RuntimeTest, TheEarlySampleShowsTheStagesBeforeTheSamplePoint) {
+  nav::ManualClock clock;
+  Runtime rt(RuntimeOptions{}, clock);
+  rt.AddStage(std::make_unique<WritingStage>("pose", &RuntimeState::mode));
+  rt.MarkSamplePoint();
+  rt.AddStage(std::make_unique<WritingStage>("nav", &RuntimeState::estop_reason));
+  std::vector<std::shared_ptr<const Snapshot>> samples;
+  std::vector<double> sample_ms;
+  rt.set_sample_listener([&](std::shared_ptr<const Snapshot> sample, double ms) {
+    // Mid-tick: the end-of-tick snapshot is still the previous tick's.
+    EXPECT_EQ(rt.snapshot()->state.tick, sample->state.tick - 1);
+    samples.push_back(std::move(sample));
+    sample_ms.push_back(ms);
+  });
+  rt.Tick();
+  clock.Advance(rt.period());
+  rt.Tick();
+  ASSERT_EQ(samples.size(), 2u);
+  const Snapshot& second = *samples[1];
+  // Numbered as its tick's snapshot, stamped with the tick's clock.
+  EXPECT_EQ(second.state.tick, rt.snapshot()->state.tick);
+  EXPECT_EQ(second.state.now, rt.snapshot()->state.now);
+  // This tick's stages before the point, the previous tick's after it.
+  EXPECT_EQ(second.state.mode, "pose1");
+  EXPECT_EQ(second.state.estop_reason, "nav0");
+  EXPECT_EQ(rt.snapshot()->state.estop_reason, "nav1");
+  EXPECT_GE(sample_ms[1], 0.0);
+}
+
+TEST(RuntimeTest, ASamplePointAfterEveryStageSamplesTheWholeTick) {
+  nav::ManualClock clock;
+  Runtime rt(RuntimeOptions{}, clock);
+  rt.AddStage(std::make_unique<WritingStage>("pose", &RuntimeState::mode));
+  rt.MarkSamplePoint();
+  std::shared_ptr<const Snapshot> sample;
+  rt.set_sample_listener([&](std::shared_ptr<const Snapshot> s, double) { sample = s; });
+  rt.Tick();
+  ASSERT_TRUE(sample);
+  EXPECT_EQ(sample->state.mode, "pose0");
+}
+
+TEST(RuntimeTest, NoSampleWithoutASamplePoint) {
+  nav::ManualClock clock;
+  Runtime rt(RuntimeOptions{}, clock);
+  rt.AddStage(std::make_unique<WritingStage>("pose", &RuntimeState::mode));
+  int samples = 0;
+  rt.set_sample_listener([&](std::shared_ptr<const Snapshot>, double) { ++samples; });
+  rt.Tick();
+  EXPECT_EQ(samples, 0);
+  EXPECT_EQ(rt.snapshot()->state.mode, "pose0");
+}
+
 TEST(RuntimeTest, PostAndSnapshotAreSafeFromOtherThreads) {
   nav::ManualClock clock;
   RuntimeOptions options;

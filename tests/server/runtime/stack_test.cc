@@ -74,6 +74,33 @@ TEST(StackTest, LockstepRunsAreRepeatable) {
   EXPECT_EQ(a.runtime.state().frame->depth_mm, b.runtime.state().frame->depth_mm);
 }
 
+TEST(StackTest, TheEarlySampleHasThisTicksPoseBeforePerceptionAndNavigation) {
+  SimStack run;
+  ASSERT_TRUE(run.devices);
+  std::shared_ptr<const Snapshot> sample;
+  run.runtime.set_sample_listener([&](std::shared_ptr<const Snapshot> s, double) { sample = s; });
+  LockstepRunner runner(run.runtime, run.clock);
+  int ticks = 0, new_perception = 0;
+  for (; ticks < 30; ++ticks) {
+    const auto before = run.runtime.snapshot();
+    sample.reset();
+    runner.Step();
+    ASSERT_TRUE(sample) << "no early sample in tick " << ticks;
+    const RuntimeState& end = run.runtime.state();
+    EXPECT_EQ(sample->state.tick, end.tick);
+    // Localization has run: the pose is this tick's.
+    ASSERT_TRUE(sample->state.map_T_base.has_value());
+    EXPECT_EQ(sample->state.map_T_base->stamp, end.map_T_base->stamp);
+    EXPECT_EQ(sample->state.map_T_base->value, end.map_T_base->value);
+    // Perception and navigation have not: what they show is the previous tick's.
+    EXPECT_EQ(sample->state.perception, before->state.perception);
+    EXPECT_EQ(sample->state.nav.local_costmap, before->state.nav.local_costmap);
+    EXPECT_EQ(sample->state.cmd_vel.has_value(), before->state.cmd_vel.has_value());
+    new_perception += end.perception != sample->state.perception;
+  }
+  EXPECT_GT(new_perception, 0) << "perception never ran after the sample";
+}
+
 TEST(StackTest, TheEstopZeroesTheDriveAndResumeReleasesIt) {
   SimStack run;
   ASSERT_TRUE(run.devices);
