@@ -1,7 +1,9 @@
 // Browser tests of the web app against a real autochaird: the simulated chair in a small test
 // world (e2e_world.json, no people), a temporary data folder, a free loopback port, and
 // Debian's Chromium driven by playwright-core. The tests run in order and share the server:
-// each step builds on the one before, as a caregiver and a rider would.
+// each step builds on the one before, as a caregiver and a rider would. The last ones start a
+// second chair in e2e_door_world.json (a door ahead, a person walking beyond it), watch the
+// live view draw them, then kill that server under the rider page and bring it back.
 //
 // Environment: AUTOCHAIRD (the binary), E2E_OUT (screenshot folder, default build/e2e),
 // AUTOCHAIR_SOURCE_DIR, AUTOCHAIR_SHARED_DATA_DIR (real maps; that step skips without them),
@@ -41,35 +43,57 @@ if (missing && process.env.CI) throw new Error(`browser tests cannot run: ${miss
 
 let server, base, work, browser, operatorToken, riderToken, viewerToken, flatLink;
 const logs = [];
+const running = new Set();  // every autochaird started, for after()
 
-function startServer() {
+// Starts autochaird on `world` with its data in `dataDir` (a later start on the same folder and
+// port is the same chair coming back); resolves with {proc, base, port, token} once it listens
+// (token: printed at the first start only).
+function launch(world, dataDir, port = 0) {
   return new Promise((resolvePromise, reject) => {
     const config = join(work, 'config.json');
     writeFileSync(config, JSON.stringify({ server: { web_dir: join(source, 'web') }, log: { level: 'warning' } }));
-    server = spawn(bin, ['--config', config, '--port', '0', '--data-dir', join(work, 'data'),
-      '--world', join(here, 'e2e_world.json')], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const proc = spawn(bin, ['--config', config, '--port', String(port), '--data-dir', dataDir,
+      '--world', world], { stdio: ['ignore', 'pipe', 'pipe'] });
+    running.add(proc);
     let text = '';
     const timer = setTimeout(() => reject(new Error(`autochaird did not start:\n${text}`)), 20000);
     const onData = (chunk) => {
       text += chunk;
       logs.push(String(chunk));
-      const token = /operator token[^\n]*\n\s*(\S+)/.exec(text);
-      const port = /open http:\/\/localhost:(\d+)/.exec(text);
-      if (token && port) {
+      const listening = /open http:\/\/localhost:(\d+)/.exec(text);
+      if (listening) {
         clearTimeout(timer);
-        operatorToken = token[1];
-        base = `http://127.0.0.1:${port[1]}`;
-        resolvePromise();
+        resolvePromise({ proc, port: +listening[1], base: `http://127.0.0.1:${listening[1]}`,
+          token: /operator token[^\n]*\n\s*(\S+)/.exec(text)?.[1] });
       }
     };
-    server.stdout.on('data', onData);
-    server.stderr.on('data', onData);
-    server.on('exit', (code) => reject(new Error(`autochaird exited with ${code}:\n${text}`)));
+    proc.stdout.on('data', onData);
+    proc.stderr.on('data', onData);
+    proc.on('exit', (code) => {
+      running.delete(proc);
+      reject(new Error(`autochaird exited with ${code}:\n${text}`));
+    });
   });
 }
 
-async function rest(method, path, token, body) {
-  const res = await fetch(base + path, {
+// Stops a server (SIGKILL: the chair's computer losing power) and waits until it is gone.
+function halt(proc, signal = 'SIGTERM') {
+  if (!running.has(proc)) return Promise.resolve();
+  return new Promise((res) => {
+    proc.once('exit', () => res());
+    proc.kill(signal);
+  });
+}
+
+async function startServer() {
+  const s = await launch(join(here, 'e2e_world.json'), join(work, 'data'));
+  server = s.proc;
+  base = s.base;
+  operatorToken = s.token;
+}
+
+async function rest(method, path, token, body, at = base) {
+  const res = await fetch(at + path, {
     method,
     headers: { Authorization: `Bearer ${token}`, ...(body ? { 'Content-Type': 'application/json' } : {}) },
     body: body ? JSON.stringify(body) : undefined,
@@ -112,14 +136,14 @@ function e2e(name, fn) {
   });
 }
 
-async function newPage(token, viewport = DESKTOP) {
-  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+async function newPage(token, viewport = DESKTOP, { at = base, hasTouch = false } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1, hasTouch });
   const page = await context.newPage();
   openPages.add(page);
   page.on('pageerror', (e) => logs.push(`pageerror: ${e.message}`));
   page.setDefaultTimeout(15000);
   if (token) {
-    await page.goto(`${base}/index.html`);
+    await page.goto(`${at}/index.html`);
     await page.evaluate((t) => localStorage.setItem('autochair.token', t), token);
   }
   return page;
@@ -171,7 +195,7 @@ before(async () => {
 
 after(async () => {
   await browser?.close();
-  server?.kill('SIGTERM');
+  for (const proc of running) await halt(proc);
   if (work) rmSync(work, { recursive: true, force: true });
   const errors = logs.filter((l) => l.startsWith('pageerror'));
   if (errors.length) console.log(errors.join('\n'));
@@ -526,6 +550,75 @@ e2e('the viewer role cannot edit (and sees that plainly)', async () => {
   await page.context().close();
 });
 
+e2e('editor on a touch tablet: pinch zooms, two fingers pan, neither ever paints', async () => {
+  const page = await newPage(operatorToken, TABLET, { hasTouch: true });
+  await page.goto(`${base}/${flatLink}`);
+  await page.waitForFunction(() => /Showing flat v1/.test(document.querySelector('[data-testid=status]').textContent));
+  // Buttons by mouse: a synthetic tap sent within Chromium's gesture window right after a
+  // multi-finger gesture is swallowed (a person's finger takes longer to get there).
+  await page.click('[data-testid=layer-cells]');
+  await page.click('[data-testid=tool-brush]');
+  await page.click('[data-testid=value-occupied]');
+  const cdp = await page.context().newCDPSession(page);
+  // Chromium's own touch input. touchStart/touchMove list the fingers down, [x, y, id] (id
+  // defaults to the index); touchEnd lists the fingers that lift ([]: all of them).
+  const touch = (type, fingers) => cdp.send('Input.dispatchTouchEvent',
+    { type, touchPoints: fingers.map(([x, y, id], i) => ({ x, y, id: id ?? i })) });
+  const box = await page.locator('[data-testid=editor-canvas]').boundingBox();
+  const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+  const viewOf = () => page.evaluate(() => window.autochairEditor.view);
+  const untouched = async (what) => {
+    assert.equal(await page.evaluate(() => window.autochairEditor.painted), 0, `${what} painted cells`);
+    assert.equal(await page.evaluate(() => window.autochairEditor.drafting), false, `${what} left a stroke open`);
+    assert.deepEqual(await page.$$eval('[data-testid=history] li', (l) => l.map((li) => li.textContent)), ['no changes yet'], what);
+  };
+
+  // Pinch out with the brush selected. The first finger lands a moment early and moves, as
+  // fingers do: the brush starts a stroke, and the second finger cancels it.
+  const before = await viewOf();
+  await touch('touchStart', [[cx - 30, cy]]);
+  await touch('touchMove', [[cx - 36, cy + 2]]);
+  assert.equal(await page.evaluate(() => window.autochairEditor.drafting), true, 'the first finger began a stroke');
+  await touch('touchStart', [[cx - 36, cy + 2], [cx + 30, cy]]);
+  for (let i = 1; i <= 8; i++) await touch('touchMove', [[cx - 36 - 12 * i, cy + 2], [cx + 30 + 12 * i, cy]]);
+  await touch('touchEnd', [[cx + 126, cy, 1]]);  // one finger lifts first, the other moves on
+  await touch('touchMove', [[cx - 150, cy + 20, 0]]);
+  await touch('touchEnd', []);
+  const zoomed = await viewOf();
+  assert.ok(zoomed.scale > before.scale * 2, `pinch zoomed ${before.scale} -> ${zoomed.scale}`);
+  await untouched('the pinch');
+
+  // Two fingers moving together pan the map and keep the zoom.
+  await touch('touchStart', [[cx - 50, cy], [cx + 50, cy]]);
+  for (let i = 1; i <= 6; i++) await touch('touchMove', [[cx - 50 + 20 * i, cy + 10 * i], [cx + 50 + 20 * i, cy + 10 * i]]);
+  await touch('touchEnd', []);
+  const panned = await viewOf();
+  assert.ok(Math.abs(panned.tx - zoomed.tx - 120) < 2 && Math.abs(panned.ty - zoomed.ty - 60) < 2,
+    `two-finger pan moved by ${panned.tx - zoomed.tx}, ${panned.ty - zoomed.ty}`);
+  assert.ok(Math.abs(panned.scale / zoomed.scale - 1) < 0.01, 'a pan keeps the zoom');
+  await untouched('the two-finger pan');
+
+  // One finger pans with the pan tool ...
+  await page.click('[data-testid=tool-pan]');
+  await touch('touchStart', [[cx, cy]]);
+  for (let i = 1; i <= 4; i++) await touch('touchMove', [[cx - 25 * i, cy]]);
+  await touch('touchEnd', []);
+  const dragged = await viewOf();
+  assert.ok(Math.abs(dragged.tx - panned.tx + 100) < 2, `one finger pans with the pan tool: ${JSON.stringify([panned, dragged])}`);
+  await untouched('the one-finger pan');
+  await shot(page, 'editor-touch-zoomed-tablet');
+
+  // ... and paints with the brush: touch works for drawing too (then undone).
+  await page.click('[data-testid=tool-brush]');
+  await touch('touchStart', [[cx, cy]]);
+  for (let i = 1; i <= 4; i++) await touch('touchMove', [[cx + 10 * i, cy + 5 * i]]);
+  await touch('touchEnd', []);
+  assert.ok(await page.evaluate(() => window.autochairEditor.painted) > 0, 'one finger paints with the brush');
+  assert.match(await page.textContent('[data-testid=history] li'), /^brush occupied/);
+  await page.click('[data-testid=undo]');
+  assert.equal(await page.evaluate(() => window.autochairEditor.painted), 0);
+});
+
 e2e('screenshots of every page, desktop 1280x800 and tablet 1024x768', async () => {
   for (const [size, viewport] of [['desktop', DESKTOP], ['tablet', TABLET]]) {
     const login = await newPage(null, viewport);
@@ -542,6 +635,91 @@ e2e('screenshots of every page, desktop 1280x800 and tablet 1024x768', async () 
       await page.context().close();
     }
   }
+});
+
+// The second chair: a door ahead and a person walking beyond it.
+let doorChair;
+const DOOR_WORLD = join(here, 'e2e_door_world.json');
+
+e2e('live view: the person walking and the door ahead are drawn, the door with its width', async () => {
+  await halt(server);  // the first chair is done: its simulator's CPU goes to this one
+  doorChair = await launch(DOOR_WORLD, join(work, 'door-data'));
+  const at = doorChair.base;
+  const live = await newPage(doorChair.token, DESKTOP, { at });
+  // What the WebSocket brings: the tracked people and the door.
+  const seen = { moving: 0, door: null };
+  live.on('websocket', (ws) => ws.on('framereceived', (f) => {
+    if (typeof f.payload !== 'string') return;
+    const m = JSON.parse(f.payload);
+    if (m.topic === 'obstacles') seen.moving = Math.max(seen.moving, m.msg.moving.length);
+    if (m.topic === 'door' && m.msg.door) seen.door = m.msg.door;
+  }));
+  await live.goto(`${at}/live.html`);
+  // The person is tracked and drawn before the chair moves.
+  await live.waitForFunction(() => window.autochairLive.drawn.people.length > 0, null, { timeout: 20000 });
+  assert.ok(seen.moving >= 1);
+  assert.match(await live.textContent('[data-testid=people]'), /^1 walking \(fastest \d\.\d m\/s\)$/);
+  const r = await rest('POST', '/api/v1/door/traverse', doorChair.token, undefined, at);
+  assert.equal(r.status, 202, JSON.stringify(r.body));
+  await live.waitForFunction(() => window.autochairLive.drawn.door && window.autochairLive.drawn.people.length > 0,
+    null, { timeout: 20000 });
+  await shot(live, 'live-obstacles-desktop');
+  // The door in the frames: its posts 0.90 m apart at x = 4.5; on the page, that width.
+  assert.ok(seen.door, 'a door frame arrived');
+  assert.ok(Math.abs(seen.door.width_m - 0.9) < 0.05, `door width ${seen.door.width_m}`);
+  for (const post of [seen.door.left, seen.door.right]) assert.ok(Math.abs(post[0] - 4.5) < 0.15, `door post ${post}`);
+  const drawn = await live.evaluate(() => window.autochairLive.drawn);
+  assert.match(drawn.door.label, /^door 0\.(8[5-9]|9[0-5]) m$/);
+  assert.match(await live.textContent('[data-testid=door]'), /^door \w+, 0\.\d\d m wide$/);
+  const person = drawn.people[0];
+  assert.ok(person.speed > 0.3 && person.speed < 1.2, `person speed ${person.speed}`);
+  // The canvas itself: the door's colour between the posts, the person's yellow inside the
+  // disc (on the side away from the velocity arrow).
+  const pixel = (x, y) => live.evaluate(([px, py]) => [...document.querySelector('[data-testid=live-map]')
+    .getContext('2d').getImageData(Math.round(px), Math.round(py), 1, 1).data], [x, y]);
+  const d = await live.evaluate(() => window.autochairLive.drawn.door);
+  const [dr, dg, db] = await pixel(d.x, d.y);
+  assert.ok(dr < 60 && dg > 120 && db > 110, `door pixel ${[dr, dg, db]}`);
+  const p = await live.evaluate(() => window.autochairLive.drawn.people[0]);
+  const len = Math.hypot(p.ax - p.x, p.ay - p.y) || 1;
+  const [pr, pg, pb] = await pixel(p.x - ((p.ax - p.x) / len) * p.r * 0.5, p.y - ((p.ay - p.y) / len) * p.r * 0.5);
+  assert.ok(pr > 180 && pg > 130 && pb < 100, `person pixel ${[pr, pg, pb]}`);
+});
+
+e2e('rider: when the chair goes away the page says so loudly, and STOP keeps trying until it is back', async () => {
+  const at = doorChair.base;
+  const rider = await newPage(doorChair.token, TABLET, { at });
+  let stopTries = 0;
+  rider.on('request', (req) => { if (req.url().endsWith('/api/v1/stop')) stopTries++; });
+  await rider.goto(`${at}/rider.html`);
+  await rider.waitForFunction(() => window.autochairRider.ready);
+  assert.equal(await rider.isVisible('[data-testid=connection-lost]'), false);
+  await halt(doorChair.proc, 'SIGKILL');  // the chair's computer loses power
+
+  await rider.waitForSelector('[data-testid=connection-lost]:not([hidden])', { timeout: 8000 });
+  const banner = await rider.$eval('[data-testid=connection-lost]', (b) => {
+    const s = getComputedStyle(b);
+    return { role: b.getAttribute('role'), text: b.textContent.trim(), size: parseFloat(s.fontSize), background: s.backgroundColor, top: b.getBoundingClientRect().top };
+  });
+  assert.equal(banner.role, 'alert');
+  assert.match(banner.text, /Connection lost/);
+  assert.ok(banner.size >= 20 && banner.top < 120, `banner ${JSON.stringify(banner)}`);
+  assert.match(banner.background, /^rgb\((1[5-9]\d|2\d\d), \d{1,2}, \d{1,2}\)$/, 'the banner is red');
+  assert.ok(await rider.isVisible('[data-testid=stop]'), 'STOP stays on screen');
+  await rider.click('[data-testid=stop]');
+  await until('STOP to be tried again and again', async () => stopTries >= 3, 10000, 100);
+  assert.match(await rider.textContent('#toast'), /STOP did not reach the chair \(try \d+\); still trying/);
+  await shot(rider, 'rider-connection-lost-tablet');
+
+  // The chair comes back on the same port: the STOP that kept trying gets through, and the
+  // banner goes.
+  doorChair = await launch(DOOR_WORLD, join(work, 'door-data'), doorChair.port);
+  const token = await rider.evaluate(() => localStorage.getItem('autochair.token'));
+  await until('the STOP to reach the chair', async () => (await rest('GET', '/api/v1/status', token, undefined, at)).body.estop?.latched, 15000);
+  assert.match((await rest('GET', '/api/v1/status', token, undefined, at)).body.estop.reason, /STOP pressed on the tablet/);
+  await rider.waitForSelector('[data-testid=connection-lost]', { state: 'hidden', timeout: 15000 });
+  await rider.waitForFunction(() => /STOP: the chair is stopping/.test(document.querySelector('#toast')?.textContent));
+  await rider.waitForSelector('[data-testid=estop-banner]:not([hidden])');
 });
 
 e2e('no page threw a script error', async () => {

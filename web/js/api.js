@@ -105,14 +105,17 @@ export class Telemetry {
     this.topics = topics;
     this.handlers = handlers;
     this.throttleMs = throttleMs;
-    this.connected = false;
+    this.connected = null;  // unknown until the first message or the first failure
+    this.started = performance.now();
     this.closed = false;
     this.backoffMs = 250;
     this.lastMessage = 0;
     this.open();
     // A socket that stays silent while "open" is as lost as a closed one (status comes at 10 Hz).
+    // One that never got going is lost too.
     this.watchdog = setInterval(() => {
       if (this.connected && performance.now() - this.lastMessage > 3000) this.ws.close();
+      if (this.connected === null && performance.now() - this.started > 3000) this.setConnected(false);
     }, 500);
   }
 

@@ -400,36 +400,44 @@ async function loadVersion(versionId) {
 
 // ---------- save, approve, activate ----------
 
+// The history as one save request: the edits (a new version when there are any) and every
+// place and zone change. The server applies it in one transaction, so a refused save changes
+// nothing and the history stays for another try.
+function saveRequest() {
+  const v = ed.version;
+  const edits = applied().filter((e) => e.kind === 'paint').map((e) => e.op);
+  const { places, zones } = effective();
+  const stored = new Map(ed.places.map((p) => [`id:${p.id}`, p]));
+  const body = {
+    delete_destinations: ed.places.filter((p) => !places.some((q) => q.key === `id:${p.id}`)).map((p) => p.id),
+    delete_zones: ed.zones.filter((z) => !zones.some((q) => q.key === `id:${z.id}`)).map((z) => z.id),
+    destinations: places.filter((p) => p.key.startsWith('tmp:') ||
+      JSON.stringify(stored.get(p.key).pose) !== JSON.stringify(p.pose) || stored.get(p.key).name !== p.name)
+      .map((p) => (p.key.startsWith('tmp:') ? { name: p.name, pose: p.pose } : { id: stored.get(p.key).id, name: p.name, pose: p.pose })),
+    zones: zones.filter((z) => z.key.startsWith('tmp:'))
+      .map((z) => ({ name: z.name, kind: z.kind, speed_limit: z.speed_limit, polygon: z.polygon })),
+  };
+  if (edits.length) Object.assign(body, { parent: v.id, edits, note: $('#note').value.trim() });
+  return body;
+}
+
 async function save() {
   const v = ed.version;
-  const entries = applied();
-  const edits = entries.filter((e) => e.kind === 'paint').map((e) => e.op);
-  const note = $('#note').value.trim();
+  const body = saveRequest();
   $('#save').disabled = true;
+  status(body.edits ? 'Saving the map…' : 'Saving places and zones…');
   try {
-    let target = v;
-    if (edits.length) {
-      status('Saving the map…');
-      target = await api('POST', `/api/v1/maps/${v.map}/versions`, { parent: v.id, edits, note });
-    }
-    const base = `/api/v1/maps/${v.map}`;
-    const { places, zones } = effective();
-    const serverPlaces = new Map(ed.places.map((p) => [`id:${p.id}`, p]));
-    for (const p of ed.places) if (!places.find((q) => q.key === `id:${p.id}`)) await api('DELETE', `${base}/destinations/${p.id}`);
-    for (const z of ed.zones) if (!zones.find((q) => q.key === `id:${z.id}`)) await api('DELETE', `${base}/zones/${z.id}`);
-    for (const p of places) {
-      const body = { name: p.name, pose: p.pose };
-      if (p.key.startsWith('tmp:')) await api('POST', `${base}/destinations`, body);
-      else if (JSON.stringify(serverPlaces.get(p.key).pose) !== JSON.stringify(p.pose)) await api('PUT', `${base}/destinations/${p.id}`, body);
-    }
-    for (const z of zones) {
-      if (z.key.startsWith('tmp:')) await api('POST', `${base}/zones`, { name: z.name, kind: z.kind, speed_limit: z.speed_limit, polygon: z.polygon });
-    }
+    // With edits, the version route (it takes large bodies: brush strokes list their cells).
+    const saved = body.edits
+      ? { version: await api('POST', `/api/v1/maps/${v.map}/versions`, body) }
+      : await api('POST', `/api/v1/maps/${v.map}/changes`, body);
     $('#note').value = '';
-    await loadMaps(v.map, target.id);
-    status(edits.length ? `Saved as v${target.number}. Approve it, then make it active.` : 'Saved places and zones.');
+    await loadMaps(v.map, saved.version ? saved.version.id : v.id);
+    status(saved.version ? `Saved as v${saved.version.number}. Approve it, then make it active.` : 'Saved places and zones.');
   } catch (e) {
-    status(`Not saved: ${e.message}`, 'bad');
+    // A refusal (4xx) wrote nothing; without an answer the save may or may not have landed.
+    const refused = e.status >= 400 && e.status < 500;
+    status(`Not saved${refused ? ' (nothing was changed)' : ''}: ${e.message}`, 'bad');
     renderSide();
   }
 }
@@ -550,6 +558,11 @@ window.autochairEditor = {
   },
   focus(x, y, pixelsPerCell) { view.focus(...ed.geo.toImage(x, y), pixelsPerCell); },
   get ready() { return !!ed.geo; },
+  // The view ({scale, tx, ty}: screen pixels per cell and offset) and how many cells differ
+  // from the stored version, for the browser tests.
+  get view() { return { scale: view.scale, tx: view.tx, ty: view.ty }; },
+  get painted() { return ed.cells ? ed.cells.reduce((n, c, i) => n + (c !== ed.baseCells[i]), 0) : 0; },
+  get drafting() { return !!ed.draft; },
 };
 
 async function main() {

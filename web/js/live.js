@@ -1,5 +1,5 @@
-// The live view: the chair on its map with path, local costmap and scan, small plots, mapping
-// mode and the hand-driving joystick for operators.
+// The live view: the chair on its map with path, local costmap and scan, the people it avoids
+// and the door it found, small plots, mapping mode and the hand-driving joystick for operators.
 
 import { api, importMap, Telemetry } from './api.js';
 import { $, startPage, toast, wireStop } from './shell.js';
@@ -7,7 +7,9 @@ import { LiveMap } from './livemap.js';
 import { MapView, drawChair } from './view.js';
 import { Geometry, decodeGray, cellsFromCosts, encodePgm, mapServerYaml, bytesToBase64 } from './grid.js';
 
-const state = { pose: null, path: null, scan: null, local: null, status: null };
+const state = { pose: null, path: null, scan: null, local: null, status: null, obstacles: null, door: null };
+// What the last frame drew of people and the door, in screen pixels (for the browser tests).
+let drawn = { people: [], door: null, points: 0 };
 const live = new LiveMap(() => view.refit());
 
 // The local costmap as a transparent overlay: obstacles red, inflation orange, free clear.
@@ -82,8 +84,91 @@ const view = new MapView($('#map'), {
       ctx.fillText(goal.name || 'goal', gx + 12, gy + 4);
     }
     if (p) drawChair(ctx, v, geo, p);
+    // What the chair avoids and the door it found go on top: they are what to look at.
+    const px = v.scale / geo.resolution;  // screen pixels per metre
+    drawn = { people: [], door: null, points: 0 };
+    const o = state.obstacles;
+    if (o) {
+      ctx.fillStyle = '#ffffff';
+      ctx.strokeStyle = '#1e2026';
+      ctx.lineWidth = 1;
+      for (const [x, y] of o.points) {
+        const [sx, sy] = screen(x, y);
+        ctx.fillRect(sx - 2, sy - 2, 4, 4);
+        ctx.strokeRect(sx - 2, sy - 2, 4, 4);
+      }
+      drawn.points = o.points.length;
+      for (const m of o.moving) drawn.people.push(drawPerson(ctx, screen, px, m));
+    }
+    if (state.door) drawn.door = drawDoor(ctx, screen, state.door);
   },
 });
+
+// A person as the tracker sees them: a disc of their radius and an arrow to where they will be
+// in a second.
+function drawPerson(ctx, screen, px, m) {
+  const [sx, sy] = screen(m.x, m.y);
+  const [ax, ay] = screen(m.x + m.vx, m.y + m.vy);
+  const r = Math.max(m.radius * px, 6);
+  ctx.fillStyle = 'rgba(255, 212, 0, 0.8)';
+  ctx.strokeStyle = '#1e2026';
+  ctx.lineWidth = 2;
+  ctx.beginPath();
+  ctx.arc(sx, sy, r, 0, 2 * Math.PI);
+  ctx.fill();
+  ctx.stroke();
+  const len = Math.hypot(ax - sx, ay - sy);
+  if (len > 2) {
+    const ux = (ax - sx) / len, uy = (ay - sy) / len;
+    ctx.beginPath();
+    ctx.moveTo(sx, sy);
+    ctx.lineTo(ax, ay);
+    ctx.stroke();
+    ctx.beginPath();  // arrow head
+    ctx.moveTo(ax, ay);
+    ctx.lineTo(ax - 9 * ux - 5 * uy, ay - 9 * uy + 5 * ux);
+    ctx.lineTo(ax - 9 * ux + 5 * uy, ay - 9 * uy - 5 * ux);
+    ctx.closePath();
+    ctx.fillStyle = '#1e2026';
+    ctx.fill();
+  }
+  return { x: sx, y: sy, r, ax, ay, speed: Math.hypot(m.vx, m.vy) };
+}
+
+// The detected door: its clear opening as a thick segment between the posts (on a white halo,
+// to stand out on the costmap's colours), and its width beside the upper post.
+function drawDoor(ctx, screen, door) {
+  const [lx, ly] = screen(...door.left), [rx, ry] = screen(...door.right);
+  ctx.lineCap = 'round';
+  for (const [color, width] of [['#ffffff', 10], ['#009e8f', 6]]) {
+    ctx.strokeStyle = color;
+    ctx.lineWidth = width;
+    ctx.beginPath();
+    ctx.moveTo(lx, ly);
+    ctx.lineTo(rx, ry);
+    ctx.stroke();
+  }
+  ctx.lineCap = 'butt';
+  ctx.fillStyle = '#00594f';
+  for (const [x, y] of [[lx, ly], [rx, ry]]) {
+    ctx.beginPath();
+    ctx.arc(x, y, 5, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+  const label = `door ${door.width_m.toFixed(2)} m`;
+  const [tx, ty] = ly < ry ? [lx, ly] : [rx, ry];
+  ctx.font = 'bold 14px sans-serif';
+  const w = ctx.measureText(label).width;
+  ctx.fillStyle = 'rgba(255, 255, 255, 0.9)';
+  ctx.fillRect(tx - w / 2 - 4, ty - 32, w + 8, 20);
+  ctx.fillStyle = '#00594f';
+  ctx.fillText(label, tx - w / 2, ty - 17);
+  return { x: (lx + rx) / 2, y: (ly + ry) / 2, label };
+}
+
+window.autochairLive = {
+  get drawn() { return drawn; },
+};
 
 class Plot {
   constructor(canvas, color) {
@@ -199,7 +284,7 @@ $('#capture').addEventListener('click', async () => {
 
 async function main() {
   await startPage();
-  new Telemetry(['status', 'pose', 'path', 'scan', 'local_costmap', 'map', 'door'], {
+  new Telemetry(['status', 'pose', 'path', 'scan', 'local_costmap', 'map', 'door', 'obstacles'], {
     onConnection(ok) { $('#conn').hidden = ok; },
     onMessage(topic, msg) {
       if (topic === 'status') { state.status = msg; renderStatus(msg); }
@@ -210,16 +295,23 @@ async function main() {
       } else if (topic === 'path') { state.path = msg.poses; view.redraw(); }
       else if (topic === 'scan') { state.scan = msg.scan; view.redraw(); }
       else if (topic === 'door') {
-        $('#door').textContent = msg.available
-          ? (msg.door ? `door ${msg.phase}, ${msg.door.width_m.toFixed(2)} m wide` : `no door (${msg.phase})`)
-          : 'not available yet: door detection is not in this version';
+        state.door = msg.door;
+        $('#door').textContent = msg.door ? `door ${msg.phase}, ${msg.door.width_m.toFixed(2)} m wide` : `no door (${msg.phase})`;
+        view.redraw();
+      } else if (topic === 'obstacles') {
+        state.obstacles = msg;
+        const fastest = Math.max(0, ...msg.moving.map((m) => Math.hypot(m.vx, m.vy)));
+        $('#people').textContent = msg.moving.length
+          ? `${msg.moving.length} walking (fastest ${fastest.toFixed(1)} m/s)`
+          : 'nobody walking in view';
+        view.redraw();
       }
     },
     onBinary(topic, header, payload) {
       if (topic === 'map') live.addTile(header, payload);
       else if (topic === 'local_costmap') setLocal(header, payload);
     },
-  }, { throttleMs: { status: 200, scan: 200 } });
+  }, { throttleMs: { status: 200, scan: 200, obstacles: 200 } });
 }
 
 main();

@@ -17,15 +17,17 @@ function plainReason(code, message) {
 // goal: the "goal" topic ({mission, goal: {name}, failure}); lastEvent: the newest of "events".
 export function missionWords(goal, lastEvent) {
   const name = goal?.goal?.name || 'the chosen place';
+  // The door mission's goal is named "through the door": "Going through the door".
+  const door = /^through /.test(name);
   switch (goal?.mission) {
-    case 'planning': return { text: `Finding the way to ${name}…`, tone: 'busy' };
-    case 'driving': return { text: `Going to ${name}`, tone: 'busy' };
+    case 'planning': return { text: `Finding the way ${door ? '' : 'to '}${name}…`, tone: 'busy' };
+    case 'driving': return { text: `Going ${door ? '' : 'to '}${name}`, tone: 'busy' };
     case 'waiting':
       return { text: `Waiting: ${plainReason(lastEvent?.code, lastEvent?.message) || 'the way is blocked'}`, tone: 'warn' };
-    case 'recovering': return { text: `Backing up a little to find another way to ${name}`, tone: 'warn' };
-    case 'arrived': return { text: `Arrived at ${name}`, tone: 'good' };
+    case 'recovering': return { text: `Backing up a little to find another way ${door ? '' : 'to '}${name}`, tone: 'warn' };
+    case 'arrived': return { text: door ? 'Through the door.' : `Arrived at ${name}`, tone: 'good' };
     case 'failed':
-      return { text: `Can't reach ${name}: ${plainReason(goal.failure?.code, goal.failure?.message)}. You have control.`, tone: 'bad' };
+      return { text: `${door ? "Can't go" : "Can't reach"} ${name}: ${plainReason(goal.failure?.code, goal.failure?.message)}. You have control.`, tone: 'bad' };
     case 'cancelled': return { text: 'Cancelled. Choose where to go.', tone: 'info' };
     case 'stopped': return { text: 'Stopped.', tone: 'bad' };
     default: return { text: 'Ready. Choose where to go.', tone: 'info' };
