@@ -11,7 +11,7 @@ struct LocalizationOptions {
   // odometry from the simulator's ground truth at update_hz (as a localizer publishing
   // map_T_odom would); "odometry" trusts the wheel odometry from the start pose for ever.
   std::string source = "sim_truth";
-  double update_hz = 2.0;  // corrections per second (sim_truth), Hz
+  double update_hz = 10.0;  // corrections per second (sim_truth), Hz
 
   template <class V>
   void VisitFields(V& v) {

@@ -74,7 +74,7 @@ struct RuntimeState {
 
   // Perception: the newest processed frame (base frame, stamped with its capture time), why the
   // latest camera frame was refused (ok when it was not), and the 3D memory's occupied columns
-  // (odom frame) as of memory_stamp.
+  // (map frame) as of memory_stamp.
   std::shared_ptr<const nav::perception::PerceptionFrame> perception;
   nav::Status perception_status;
   std::shared_ptr<const nav::perception::Cells2D> memory_cells;

@@ -245,12 +245,12 @@ void NavStage::FeedPerception(const RuntimeState& state) {
       global_.AddObservation(std::move(global));
     }
   }
-  if (state.memory_cells && state.memory_cells != last_memory_ && state.map_T_odom) {
+  if (state.memory_cells && state.memory_cells != last_memory_) {
     last_memory_ = state.memory_cells;
     nav::costmap::ProjectedObstacles local, global;
     local.stamp = global.stamp = state.memory_stamp;
     for (const auto& c : state.memory_cells->centres) {
-      const Eigen::Vector2d p = state.map_T_odom->value * c.cast<double>();
+      const Eigen::Vector2d p = c.cast<double>();  // the memory is in the map frame
       // What the camera sees free right now is free: memory is for what is out of view (and
       // keeps a stray reading from long ago from closing a doorway).
       if (scan_pose_ &&

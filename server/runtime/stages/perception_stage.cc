@@ -3,8 +3,8 @@
 namespace autochair::server {
 namespace {
 
-constexpr double kOdometryHistoryS = 2.0;       // odometry kept to place older frames, s
-constexpr double kOdometryExtrapolateS = 0.15;  // a frame this much newer still fits, s
+constexpr double kPoseHistoryS = 2.0;       // poses kept to place older frames, s
+constexpr double kPoseExtrapolateS = 0.15;  // a frame this much newer still fits, s
 
 }  // namespace
 
@@ -15,11 +15,10 @@ PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& optio
     : pipeline_(options, intrinsics, mount),
       memory_(memory),
       sensor_origin_base_(mount.base_T_camera().translation().cast<float>()),
-      odometry_(kOdometryHistoryS, kOdometryExtrapolateS) {}
+      poses_(kPoseHistoryS, kPoseExtrapolateS) {}
 
 void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
-  if (state.odometry)
-    odometry_.Add(nav::MakeStamped(state.odometry->stamp, state.odometry->value.odom_T_base));
+  if (state.map_T_base) poses_.Add(*state.map_T_base);
   if (!state.frame || state.frame == last_frame_) return;
   last_frame_ = state.frame;
   auto result = pipeline_.Process(*state.frame, tick.now);
@@ -27,11 +26,14 @@ void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
   if (!result.ok()) return;
   auto frame = std::make_shared<const nav::perception::PerceptionFrame>(std::move(result).value());
   state.perception = frame;
-  // The memory is in the odometry frame: insert the frame where the chair was when it was taken.
-  const auto odom_T_base_at_capture = odometry_.At(frame->stamp);
-  if (!odom_T_base_at_capture) return;
-  const Eigen::Isometry3f odom_T_base = nav::ToIsometry3(*odom_T_base_at_capture).cast<float>();
-  memory_.Insert(frame->cloud, odom_T_base, sensor_origin_base_);
+  // The memory is in the map frame, not odom: wheel odometry misses the yaw the casters cause
+  // when they swing round (up to 8 deg over 0.3 m), so frames kept in odom before and after a
+  // swing disagree by 5 cm at a door 1 m away, which closes a 0.9 m doorway; the localizer's map
+  // pose has that yaw. Insert the frame where the chair was when it was taken.
+  const auto map_T_base_at_capture = poses_.At(frame->stamp);
+  if (!map_T_base_at_capture) return;
+  const Eigen::Isometry3f map_T_base = nav::ToIsometry3(*map_T_base_at_capture).cast<float>();
+  memory_.Insert(frame->cloud, map_T_base, sensor_origin_base_);
   const auto& o = memory_.options();
   state.memory_cells = std::make_shared<const nav::perception::Cells2D>(
       memory_.OccupiedCells2D(static_cast<float>(o.z_min), static_cast<float>(o.z_max)));

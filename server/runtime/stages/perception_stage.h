@@ -10,7 +10,8 @@
 namespace autochair::server {
 
 // Runs the low-level pipeline on every new camera frame and inserts the result into the 3D
-// obstacle memory (odom frame, at the odometry pose of the tick). A frame the pipeline refuses
+// obstacle memory (map frame, at the chair's map pose when the frame was taken; localization
+// runs before this stage, and without a map pose nothing is inserted). A frame the pipeline refuses
 // leaves the last result in place to age: consumers check its stamp, so missing data reads as
 // stale, never as "no obstacles"; the refusal's reason is kept in the state.
 class PerceptionStage final : public Stage {
@@ -25,7 +26,7 @@ class PerceptionStage final : public Stage {
   nav::perception::PerceptionPipeline pipeline_;
   nav::perception::ObstacleMemory memory_;
   Eigen::Vector3f sensor_origin_base_;
-  PoseHistory odometry_;  // odom_T_base by stamp
+  PoseHistory poses_;  // map_T_base by stamp
   std::shared_ptr<const nav::RgbdFrame> last_frame_;
 };
 

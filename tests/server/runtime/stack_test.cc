@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "nav/core/clock.h"
@@ -61,6 +63,25 @@ TEST(StackTest, TheDefaultStackDrivesTheSimulatedChair) {
   EXPECT_FALSE(s.perception->obstacle_cells.empty());
   ASSERT_TRUE(s.memory_cells);
   EXPECT_FALSE(s.memory_cells->centres.empty());
+}
+
+TEST(StackTest, TheObstacleMemoryIsInTheMapFrame) {
+  // The chair starts at (5, 5) in the room; odometry starts at the identity there. In the map
+  // frame the remembered walls are where the room's walls are (x = 10 ahead), not 5 m nearer.
+  SimStack run;
+  ASSERT_TRUE(run.devices);
+  LockstepRunner(run.runtime, run.clock).RunFor(std::chrono::seconds(3));
+  const RuntimeState& s = run.runtime.state();
+  ASSERT_TRUE(s.memory_cells);
+  ASSERT_FALSE(s.memory_cells->centres.empty());
+  int east_wall = 0;
+  for (const Eigen::Vector2f& c : s.memory_cells->centres) {
+    const double to_wall = std::min(
+        {std::abs(c.x() - 10.0f), std::abs(c.y() - 10.0f), std::abs(c.x()), std::abs(c.y())});
+    EXPECT_LT(to_wall, 0.3) << c.transpose();  // nothing else stands in view of the chair
+    if (std::abs(c.x() - 10.0f) < 0.3) ++east_wall;
+  }
+  EXPECT_GT(east_wall, 10);
 }
 
 TEST(StackTest, LockstepRunsAreRepeatable) {
