@@ -34,7 +34,7 @@ ApiServer::ApiServer(boost::asio::io_context& ioc, const ApiOptions& options, Ru
       accounts_(accounts),
       body_limit_(body_limit),
       limiter_(options.rate_limit_per_s, options.rate_limit_burst),
-      hub_(std::make_shared<WsHub>(ioc, options, metrics_)) {
+      hub_(std::make_shared<WsHub>(options, metrics_)) {
   jobs_ = std::make_unique<JobRunner>(
       [hub = hub_](const JobState& job) { hub->PublishMessage("progress", ToJson(job)); });
   metrics_.Describe("autochair_http_requests_total", "counter",

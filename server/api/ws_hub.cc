@@ -246,8 +246,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   bool open_ = false;
 };
 
-WsHub::WsHub(boost::asio::io_context& /*ioc*/, const ApiOptions& options, MetricsRegistry& metrics,
-             const ThreadPriority& priority)
+WsHub::WsHub(const ApiOptions& options, MetricsRegistry& metrics, const ThreadPriority& priority)
     : options_(options),
       metrics_(metrics),
       io_(std::make_unique<boost::asio::io_context>(1)),
@@ -358,13 +357,13 @@ void WsHub::PublishSample(std::shared_ptr<const Snapshot> sample, double sample_
 }
 
 void WsHub::PublishMessage(const std::string& topic, const nlohmann::json& msg) {
-  boost::asio::post(strand_, [self = this, topic, msg] {
+  boost::asio::post(strand_, [this, topic, msg] {
     std::vector<WsFrame> frames = {TextFrame(topic, msg)};
     {
-      std::lock_guard<std::mutex> lock(self->mutex_);
-      self->latest_[topic] = frames;
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_[topic] = frames;
     }
-    self->Offer(std::move(frames));
+    Offer(std::move(frames));
   });
 }
 

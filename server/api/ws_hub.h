@@ -45,10 +45,9 @@ class WsSession;
 // tick), so what the rider sees is not delayed by HTTP load: an upgraded connection leaves the
 // HTTP I/O threads. Each client's queue is bounded: when full, its oldest telemetry is dropped
 // (and counted), so a slow client never blocks the chair or grows memory. Thread-safe.
-class WsHub : public std::enable_shared_from_this<WsHub> {
+class WsHub {
  public:
-  // `ioc` (the HTTP threads') is not used: the hub runs its own.
-  WsHub(boost::asio::io_context& ioc, const ApiOptions& options, MetricsRegistry& metrics,
+  WsHub(const ApiOptions& options, MetricsRegistry& metrics,
         const ThreadPriority& priority = kTelemetryPriority);
   // Stops the hub's thread (CloseAll first lets clients see a close frame).
   ~WsHub();

@@ -35,9 +35,8 @@ std::string LatestStatus(const WsHub& hub, const std::function<bool(const std::s
 }
 
 TEST(WsHubTest, BroadcastsOnItsOwnThreadAndStopsAtCloseAll) {
-  boost::asio::io_context http_threads;  // never run: the hub needs none of them
   MetricsRegistry metrics;
-  auto hub = std::make_shared<WsHub>(http_threads, ApiOptions{}, metrics, ThreadPriority{});
+  auto hub = std::make_shared<WsHub>(ApiOptions{}, metrics, ThreadPriority{});
   hub->Publish(SnapshotAtTick(7));
   const std::string first = LatestStatus(*hub, [](const std::string& s) { return !s.empty(); });
   ASSERT_FALSE(first.empty()) << "no status frame from the hub's thread";
@@ -70,9 +69,8 @@ nlohmann::json AfterTick(const WsHub& hub, std::int64_t tick, const std::string&
 }
 
 TEST(WsHubTest, StatusAndPoseComeFromTheEarlySampleOncePerTick) {
-  boost::asio::io_context http_threads;
   MetricsRegistry metrics;
-  auto hub = std::make_shared<WsHub>(http_threads, ApiOptions{}, metrics, ThreadPriority{});
+  auto hub = std::make_shared<WsHub>(ApiOptions{}, metrics, ThreadPriority{});
   hub->PublishSample(SnapshotAtTick(7, "sample"), 1.5);
   hub->Publish(SnapshotAtTick(7, "end"));
   auto status = AfterTick(*hub, 7, "status");
