@@ -19,6 +19,7 @@ bool IsPermanent(const PlanOutcome& outcome) {
 double Seconds(Time from, Time to) { return ToSeconds(to - from); }
 
 constexpr double kProgressM = 0.25;  // the remaining path this much shorter is progress, m
+constexpr const char* kYieldingMessage = "Making way for someone walking towards the chair.";
 
 }  // namespace
 
@@ -229,6 +230,9 @@ Twist Navigator::Drive(const NavigatorInput& input, const Pose2& pose) {
     case FollowStatus::kBlocked:
       StartWaiting(input.now, "path_blocked", "Something is in the way, waiting for it to move.");
       return {};
+    case FollowStatus::kYielding:
+      StartWaiting(input.now, "yielding", kYieldingMessage);
+      return out.cmd;
     case FollowStatus::kFollowing:
       return out.cmd;
   }
@@ -248,6 +252,7 @@ Twist Navigator::Wait(const NavigatorInput& input, const Pose2& pose) {
   }
   const FollowOutcome out = follower_.Follow(pose, input.velocity, input.now);
   if (out.status == FollowStatus::kBlocked) return {};
+  if (out.status == FollowStatus::kYielding) return out.cmd;
   Transition(MissionState::kDriving, input.now, "path_clear", "The way is clear, going on.");
   if (out.status == FollowStatus::kArrived) {
     NextGoal(input.now);

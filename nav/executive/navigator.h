@@ -52,7 +52,8 @@ class PlannerPort {
 };
 
 // What the navigator asks of the local controller.
-enum class FollowStatus { kFollowing, kArrived, kBlocked };
+// kYielding: blocked, but moving out of someone's way (the command says how); the mission waits.
+enum class FollowStatus { kFollowing, kArrived, kBlocked, kYielding };
 struct FollowOutcome {
   Twist cmd;
   FollowStatus status = FollowStatus::kFollowing;

@@ -350,6 +350,37 @@ Cells2D ObstacleMemory::OccupiedCells2D(float z_lo, float z_hi) const {
   return out;
 }
 
+std::size_t ObstacleMemory::ForgetColumns(const Eigen::Vector2f& centre, float radius) {
+  Impl& m = *impl_;
+  if (!m.has_window || m.tree.size() == 0 || !(radius >= 0.0f) || !centre.allFinite()) return 0;
+  const double r = radius;
+  if (!m.InKeyRange(std::abs(centre.x()) + r) || !m.InKeyRange(std::abs(centre.y()) + r)) return 0;
+  const unsigned x0 = std::max(m.lo_x, m.LowestKeyAtOrAbove(centre.x() - r));
+  const unsigned x1 = std::min(m.hi_x, m.HighestKeyAtOrBelow(centre.x() + r));
+  const unsigned y0 = std::max(m.lo_y, m.LowestKeyAtOrAbove(centre.y() - r));
+  const unsigned y1 = std::min(m.hi_y, m.HighestKeyAtOrBelow(centre.y() + r));
+  // Just below the threshold, as if never seen: free now, and the next hit there (something
+  // real that was hidden behind the person) occupies it again at once.
+  const float forgotten = m.tree.getOccupancyThresLog() - 0.01f;
+  std::size_t freed = 0;
+  for (unsigned x = x0; x <= x1 && x0 <= x1; ++x) {
+    for (unsigned y = y0; y <= y1 && y0 <= y1; ++y) {
+      const double dx = m.tree.keyToCoord(static_cast<octomap::key_type>(x)) - centre.x();
+      const double dy = m.tree.keyToCoord(static_cast<octomap::key_type>(y)) - centre.y();
+      if (dx * dx + dy * dy > r * r) continue;
+      for (unsigned z = m.z_lo_key; z <= m.z_hi_key; ++z) {
+        const OcTreeKey k(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                          static_cast<octomap::key_type>(z));
+        const internal::MemoryNode* node = m.tree.search(k);
+        if (node == nullptr || !m.tree.isNodeOccupied(node)) continue;
+        m.tree.setNodeValue(k, forgotten);
+        ++freed;
+      }
+    }
+  }
+  return freed;
+}
+
 Occupancy ObstacleMemory::At(const Eigen::Vector3f& point) const {
   const Impl& m = *impl_;
   if (!m.InKeyRange(point.x()) || !m.InKeyRange(point.y()) || !m.InKeyRange(point.z())) {

@@ -110,6 +110,13 @@ class ObstacleMemory {
   // for the costmap's voxel layer. Cell size = resolution.
   Cells2D OccupiedCells2D(float z_lo, float z_hi) const;
 
+  // Frees every occupied voxel of the window and band whose column centre lies within `radius`
+  // (m) of `centre` (memory frame, m): where a tracked person stood and has since left. A person
+  // walking out of view leaves voxels no later ray crosses (beside or behind the chair), and
+  // those would stay lethal for good. They are left as if never seen: one hit re-occupies them.
+  // Returns the number of voxels freed.
+  std::size_t ForgetColumns(const Eigen::Vector2f& centre, float radius);
+
   Occupancy At(const Eigen::Vector3f& point) const;
   bool IsOccupied(const Eigen::Vector3f& point) const { return At(point) == Occupancy::kOccupied; }
 

@@ -110,6 +110,9 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     t.last_seen = stamp;
     ++t.updates;
     t.misses = 0;
+    if (t.trail.empty() || (c.centre - t.trail.back()).norm() >= options_.trail_spacing_m) {
+      t.trail.push_back(c.centre);
+    }
   }
   // Tracks not seen: kept while out of view (predicted on), dropped when they should show.
   std::vector<Track> kept;
@@ -130,6 +133,8 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     t.radius = std::max(options_.min_radius_m, clusters[j].radius + options_.radius_margin_m);
     t.stamp = t.last_seen = stamp;
     t.updates = 1;
+    t.first_seen = clusters[j].centre;
+    t.trail.push_back(clusters[j].centre);
     tracks_.push_back(t);
   }
 }
@@ -139,6 +144,28 @@ std::vector<MovingObstacle> ObstacleTracker::Moving() const {
   for (const Track& t : tracks_) {
     if (t.updates < options_.confirm_updates || t.velocity.norm() < options_.moving_speed) continue;
     out.push_back({t.position, t.velocity, t.radius, t.stamp});
+  }
+  return out;
+}
+
+std::vector<VacatedDisc> ObstacleTracker::TakeVacated() {
+  std::vector<VacatedDisc> out;
+  for (Track& t : tracks_) {
+    if (t.updates < options_.confirm_updates ||
+        (t.position - t.first_seen).norm() < options_.min_walk_m) {
+      continue;
+    }
+    // The person's disc at its position no longer overlaps a disc of the same size there.
+    const double clear = 2.0 * t.radius + options_.vacated_margin_m;
+    auto kept = t.trail.begin();
+    for (const Eigen::Vector2d& p : t.trail) {
+      if ((p - t.position).norm() > clear) {
+        out.push_back({p, t.radius + options_.vacated_margin_m});
+      } else {
+        *kept++ = p;
+      }
+    }
+    t.trail.erase(kept, t.trail.end());
   }
   return out;
 }

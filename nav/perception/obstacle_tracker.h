@@ -30,6 +30,13 @@ struct TrackerOptions {
   double min_radius_m = 0.2;        // a moving obstacle's disc is at least this big, m
   double radius_margin_m = 0.05;    // added to a cluster's half extent, m
   double view_margin_m = 0.5;       // in view: this much nearer than the scan's range there, m
+  // Where a walking person has been and left is free (their trail): the obstacle memory forgets
+  // it. A trail point is kept every trail_spacing_m; it is vacated once the person is two radii
+  // plus vacated_margin_m away, and only for tracks that have walked min_walk_m from where they
+  // were first seen (so a still object's jittering track never erases it).
+  double trail_spacing_m = 0.1;    // m
+  double vacated_margin_m = 0.05;  // added to the disc forgotten around a trail point, m
+  double min_walk_m = 0.5;         // m
 
   template <class V>
   void VisitFields(V& v) {
@@ -49,6 +56,12 @@ struct TrackerOptions {
     v.Field("radius_margin_m", radius_margin_m, "added to a cluster's half extent, m", Range{0, 1});
     v.Field("view_margin_m", view_margin_m,
             "a track this far inside the scan's range is in view, m", Range{0, 5});
+    v.Field("trail_spacing_m", trail_spacing_m, "spacing of a walking track's trail points, m",
+            Range{0.02, 1});
+    v.Field("vacated_margin_m", vacated_margin_m,
+            "added to the radius forgotten around a vacated trail point, m", Range{0, 0.5});
+    v.Field("min_walk_m", min_walk_m, "a track must walk this far before its trail is freed, m",
+            Range{0, 10});
   }
 };
 
@@ -61,6 +74,14 @@ struct Track {
   Time last_seen{};                                    // of the last update
   int updates = 0;
   int misses = 0;  // frames in which it was in view and not seen
+  Eigen::Vector2d first_seen = Eigen::Vector2d::Zero();  // the first cluster's centre, m
+  std::vector<Eigen::Vector2d> trail;  // measured centres not yet vacated, oldest first, m
+};
+
+// A disc a walking person has left (map frame, m): free now, whatever was remembered there.
+struct VacatedDisc {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
 };
 
 class ObstacleTracker {
@@ -75,6 +96,8 @@ class ObstacleTracker {
 
   // The confirmed tracks moving at least moving_speed, as of their last update or prediction.
   std::vector<MovingObstacle> Moving() const;
+  // The trail points walking tracks have left since the last call, each returned once.
+  std::vector<VacatedDisc> TakeVacated();
   const std::vector<Track>& tracks() const { return tracks_; }
   void Clear() { tracks_.clear(); }
 

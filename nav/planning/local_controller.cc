@@ -9,6 +9,7 @@
 #include "nav/core/option_ranges.h"
 #include "nav/core/twist_motion.h"
 #include "nav/planning/line_tracking.h"
+#include "nav/planning/velocity_ramp.h"
 
 namespace autochair::nav::planning {
 namespace {
@@ -32,8 +33,6 @@ constexpr double kRunMaxOffset = 0.15;   // m
 constexpr double kRunMaxHeading = 0.35;  // rad  // speed when reaching a corner, m/s
 // The way on from a corner is the path's direction this far past it, m.
 constexpr double kCornerSpan = 0.35;
-// How long after a rollout's end a moving obstacle must still miss the chair standing there, s.
-constexpr double kMovingAfterS = 1.5;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPredictionStep = 0.02;  // s
@@ -41,13 +40,6 @@ constexpr double kHistory = 1.0;          // commands kept beyond the latency, s
 constexpr double kStill = 1e-3;
 constexpr double kMoving = 0.02;  // m/s: measured speeds beyond this are driving           // m/s
                                   // or rad/s: below this a rate counts as zero
-
-// Moves `value` towards `target` by at most `up` (away from zero) or `down` (towards zero).
-double Ramp(double value, double target, double up, double down) {
-  const bool slowing = std::abs(target) < std::abs(value) || target * value < 0;
-  const double step = slowing ? down : up;
-  return std::clamp(target, value - step, value + step);
-}
 
 // The part of [lo, hi] reachable from `value` within one period (accelerating by at most `up`
 // away from zero, braking by at most `down`): a single value when they do not meet.
@@ -105,6 +97,8 @@ std::string_view ControlStatusCode(ControlStatus status) {
       return "arrived";
     case ControlStatus::kBlocked:
       return "blocked";
+    case ControlStatus::kYielding:
+      return "yielding";
     case ControlStatus::kNoPath:
       return "no_path";
   }
@@ -245,7 +239,7 @@ bool LocalController::RolloutClear(const Pose2& start, const Twist& first, bool 
   // People keep walking after the rollout ends: the chair, standing at its end (it can always
   // stop there), must not be where they will be for a while longer either.
   if (moving_) {
-    for (double extra = dt; extra <= kMovingAfterS + 1e-9; extra += dt) {
+    for (double extra = dt; extra <= options_.people_after_s + 1e-9; extra += dt) {
       const Time at = rollout_start_ + FromSeconds(elapsed + extra);
       for (const MovingObstacle& m : *moving_) {
         if (FootprintGap(start, m.At(rollout_start_), m.radius) <= 0) continue;
@@ -538,17 +532,19 @@ ControlOutput LocalController::Step(const ControlInput& in) {
   }
   bool progressing = false;
   const std::optional<Twist> best = Sample(predicted, from, cap, near.s, &out, &progressing);
-  if (!best) {
-    // Even braking collides: stop as hard as the drive can (the safety gate would too).
-    out.status = ControlStatus::kBlocked;
-    return Finish(out, Twist{}, in.now);
-  }
-  const bool standing = std::abs(best->linear) < kStill && std::abs(best->angular) < kStill;
+  const bool standing = best && std::abs(best->linear) < kStill && std::abs(best->angular) < kStill;
   still_steps_ = standing && stopped ? still_steps_ + 1 : 0;
   const bool stalled = still_steps_ * o.control_period_s >= o.stall_time_s;
-  if (!progressing || stalled || (to_obstacle <= 0.05 && stopped)) {
+  if (!best || !progressing || stalled || (to_obstacle <= 0.05 && stopped)) {
+    // Blocked. Someone walking at the chair will not stop for it: make way if there is room.
+    if (const std::optional<Twist> away = Yield(predicted, from)) {
+      out.status = ControlStatus::kYielding;
+      return Finish(out, *away, in.now);
+    }
     out.status = ControlStatus::kBlocked;
-    return Finish(out, stopped ? Twist{} : *best, in.now);
+    // With no admissible rollout even braking collides: stop as hard as the drive can (the
+    // safety gate would too).
+    return Finish(out, stopped || !best ? Twist{} : *best, in.now);
   }
   return Finish(out, *best, in.now);
 }

@@ -75,6 +75,15 @@ struct LocalControllerOptions {
   double stall_time_s = 2.0;          // standing still this long short of the goal is blocked, s
   bool unknown_is_obstacle = false;   // unknown cells reject rollouts (off: the camera's blind
                                       // spots behind and beside the chair are unknown)
+  // People keep walking after a rollout ends: the chair standing at its end must miss where
+  // they will be for this long too (long enough to pull out of a lane and wait), s.
+  double people_after_s = 1.5;
+  // Making way: people do not avoid the chair. When it cannot go on and someone walking is
+  // predicted to come within yield_gap_m of it standing still within yield_horizon_s, it moves
+  // (slowly, forwards, sideways in an arc, or back) to where they will pass it.
+  double yield_horizon_s = 3.0;  // s
+  double yield_gap_m = 0.1;      // m
+  double yield_speed = 0.3;      // m/s
 
   template <class V>
   void VisitFields(V& v) {
@@ -141,6 +150,15 @@ struct LocalControllerOptions {
     v.Field("stall_time_s", stall_time_s, "standing still this long is blocked, s",
             Range{0.2, 30.0});
     v.Field("unknown_is_obstacle", unknown_is_obstacle, "unknown cells reject rollouts");
+    v.Field("people_after_s", people_after_s,
+            "how long the chair standing at a rollout's end must miss people walking, s",
+            Range{0.0, 10.0});
+    v.Field("yield_horizon_s", yield_horizon_s,
+            "a person predicted to reach the standing chair this soon is made way for, s",
+            Range{0.5, 10.0});
+    v.Field("yield_gap_m", yield_gap_m, "a person coming this close is made way for, m",
+            Range{0.0, 1.0});
+    v.Field("yield_speed", yield_speed, "top speed while making way, m/s", Range{0.05, 1.0});
   }
   Status Validate() const;
 };
@@ -149,9 +167,10 @@ enum class ControlStatus {
   kFollowing,  // driving along the path (or turning towards it, or slowing for an obstacle)
   kArrived,    // within both goal tolerances and stopped; stays so until a new goal
   kBlocked,    // no admissible rollout makes progress: braking or stopped
+  kYielding,   // blocked, and moving out of the way of someone walking towards the chair
   kNoPath,     // no path set
 };
-// "following", "arrived", "blocked", "no_path".
+// "following", "arrived", "blocked", "yielding", "no_path".
 std::string_view ControlStatusCode(ControlStatus status);
 
 struct ControlInput {
@@ -241,6 +260,19 @@ class LocalController {
   // command within the dynamic window, when it is admissible; nullopt otherwise.
   std::optional<Twist> TrackRun(const Pose2& start, const Twist& from, double speed_cap,
                                 const PathPoint& near) const;
+  // When someone walking will come within yield_gap_m of the chair standing at `start` within
+  // yield_horizon_s: the admissible move that keeps furthest from everything over that time
+  // (people, then obstacles), if it gains on standing still; nullopt otherwise.
+  std::optional<Twist> Yield(const Pose2& start, const Twist& from) const;
+  // The smallest gap between the chair standing at `pose` and the moving obstacles over
+  // [rollout start + from_s, + to_s] (m; those already touching at `start` are skipped), and
+  // the time of the first contact (s after the rollout start; infinity: none).
+  struct PeopleGap {
+    double gap;
+    double contact_s;
+  };
+  PeopleGap MovingGap(const Pose2& pose, const Pose2& start, double from_s, double to_s) const;
+  double YieldScore(const PeopleGap& gap) const;
   // One period of braking from `from` at the limits.
   Twist Brake(const Twist& from) const;
   ControlOutput Finish(ControlOutput out, const Twist& command, Time now);

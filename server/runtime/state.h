@@ -18,6 +18,7 @@
 #include "nav/costmap/costmap.h"
 #include "nav/executive/navigator.h"
 #include "nav/perception/obstacle_memory.h"
+#include "nav/perception/obstacle_tracker.h"
 #include "nav/perception/perception_types.h"
 #include "server/runtime/stages/door_mission.h"
 
@@ -79,6 +80,9 @@ struct RuntimeState {
   nav::Status perception_status;
   std::shared_ptr<const nav::perception::Cells2D> memory_cells;
   nav::Time memory_stamp{};
+  // Where people the navigation stage tracks have walked and left (map frame): the perception
+  // stage makes the memory forget them on its next step, then empties this.
+  std::vector<nav::perception::VacatedDisc> vacated;
 
   // Localization: the latest correction of the odometry into the map (stamped when it was
   // made) and the chair's map pose (stamped with the odometry it was computed from).

@@ -1,6 +1,7 @@
 // The mission's state and reason in plain words, for the rider.
 
 const REASONS = [
+  [/yielding|making way/i, 'making way for someone walking this way'],
   [/person|people|someone|pedestrian/i, 'someone is in the way'],
   [/obstacle|blocked|collision|in the way/i, 'something is in the way'],
   [/no path|no_path|unreachable|corridor/i, 'there is no free way there'],

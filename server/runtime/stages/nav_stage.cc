@@ -98,6 +98,8 @@ class NavStage::Follower final : public nav::executive::FollowerPort {
         return {last.command, nav::executive::FollowStatus::kFollowing};
       case nav::planning::ControlStatus::kArrived:
         return {{}, nav::executive::FollowStatus::kArrived};
+      case nav::planning::ControlStatus::kYielding:
+        return {last.command, nav::executive::FollowStatus::kYielding};
       case nav::planning::ControlStatus::kBlocked:
       case nav::planning::ControlStatus::kNoPath:
         break;
@@ -213,7 +215,7 @@ std::optional<nav::Pose2> NavStage::PoseAt(nav::Time stamp) const {
   return pose_history_.At(stamp);
 }
 
-void NavStage::FeedPerception(const RuntimeState& state) {
+void NavStage::FeedPerception(RuntimeState& state) {
   if (state.perception && state.perception != last_perception_) {
     last_perception_ = state.perception;
     const nav::perception::PerceptionFrame& frame = *state.perception;
@@ -240,6 +242,7 @@ void NavStage::FeedPerception(const RuntimeState& state) {
       if (door_.active()) door_.OnFrame(frame, *pose);
       // Points beside the map's walls are the walls; the rest may be people walking.
       tracker_.Update(frame.stamp, local.points, *pose, frame.scan);
+      for (const auto& d : tracker_.TakeVacated()) state.vacated.push_back(d);
       obstacle_points_ = std::make_shared<const std::vector<Eigen::Vector2d>>(local.points);
       local_.AddObservation(std::move(local));
       global_.AddObservation(std::move(global));

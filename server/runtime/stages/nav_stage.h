@@ -52,7 +52,7 @@ class NavStage final : public Stage {
   class Planner;
   class Follower;
 
-  void FeedPerception(const RuntimeState& state);
+  void FeedPerception(RuntimeState& state);
   std::optional<nav::Pose2> PoseAt(nav::Time stamp) const;
   // Distance from p to the map's nearest obstacle, m (large without a map or far away).
   double MapDistance(const Eigen::Vector2d& p) const;

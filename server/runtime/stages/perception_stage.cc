@@ -19,6 +19,7 @@ PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& optio
 
 void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
   if (state.map_T_base) poses_.Add(*state.map_T_base);
+  ForgetVacated(state);
   if (!state.frame || state.frame == last_frame_) return;
   last_frame_ = state.frame;
   auto result = pipeline_.Process(*state.frame, tick.now);
@@ -34,10 +35,25 @@ void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
   if (!map_T_base_at_capture) return;
   const Eigen::Isometry3f map_T_base = nav::ToIsometry3(*map_T_base_at_capture).cast<float>();
   memory_.Insert(frame->cloud, map_T_base, sensor_origin_base_);
+  PublishMemory(state, frame->stamp);
+}
+
+void PerceptionStage::ForgetVacated(RuntimeState& state) {
+  if (state.vacated.empty()) return;
+  std::size_t freed = 0;
+  for (const nav::perception::VacatedDisc& d : state.vacated) {
+    freed += memory_.ForgetColumns(d.centre.cast<float>(), static_cast<float>(d.radius));
+  }
+  state.vacated.clear();
+  // Published now, not with the next frame: the chair may be stopped beside that voxel.
+  if (freed > 0) PublishMemory(state, state.memory_stamp);
+}
+
+void PerceptionStage::PublishMemory(RuntimeState& state, nav::Time stamp) {
   const auto& o = memory_.options();
   state.memory_cells = std::make_shared<const nav::perception::Cells2D>(
       memory_.OccupiedCells2D(static_cast<float>(o.z_min), static_cast<float>(o.z_max)));
-  state.memory_stamp = frame->stamp;
+  state.memory_stamp = stamp;
 }
 
 }  // namespace autochair::server

@@ -23,6 +23,9 @@ class PerceptionStage final : public Stage {
   void Step(const TickContext& tick, RuntimeState& state) override;
 
  private:
+  void ForgetVacated(RuntimeState& state);
+  void PublishMemory(RuntimeState& state, nav::Time stamp);
+
   nav::perception::PerceptionPipeline pipeline_;
   nav::perception::ObstacleMemory memory_;
   Eigen::Vector3f sensor_origin_base_;

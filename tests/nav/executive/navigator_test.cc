@@ -26,6 +26,7 @@ class ScriptedFollower final : public FollowerPort {
   FollowOutcome Follow(const Pose2&, const Twist&, Time) override {
     if (flap)
       status = status == FollowStatus::kBlocked ? FollowStatus::kFollowing : FollowStatus::kBlocked;
+    if (status == FollowStatus::kYielding) return {Twist{-0.2, 0.3}, status};
     return {status == FollowStatus::kFollowing ? Twist{speed, 0.0} : Twist{}, status};
   }
   bool flap = false;   // alternate between following and blocked on every call
@@ -147,6 +148,23 @@ TEST_F(NavigatorTest, ABlockageThatClearsIsDrivenOn) {
   Tick();
   EXPECT_EQ(nav_.state(), MissionState::kWaiting);
   for (int i = 0; i < 20; ++i) EXPECT_TRUE(Tick().IsZero());
+  follower_.status = FollowStatus::kFollowing;
+  EXPECT_EQ(Tick().linear, 0.5);
+  EXPECT_EQ(nav_.state(), MissionState::kDriving);
+}
+
+TEST_F(NavigatorTest, MakingWayWaitsAndPassesTheFollowersMoveOn) {
+  ASSERT_TRUE(nav_.Start({{Pose2(10, 0, 0), ""}}, now_).ok());
+  Tick();
+  EventCodes();
+  follower_.status = FollowStatus::kYielding;
+  const Twist away = Tick();
+  EXPECT_EQ(nav_.state(), MissionState::kWaiting);
+  EXPECT_EQ(away.linear, -0.2);  // the way out, not a stop
+  EXPECT_EQ(away.angular, 0.3);
+  EXPECT_EQ(EventCodes(), std::vector<std::string>{"yielding"});
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(Tick().linear, -0.2);  // still waiting, still moving
+  EXPECT_EQ(nav_.state(), MissionState::kWaiting);
   follower_.status = FollowStatus::kFollowing;
   EXPECT_EQ(Tick().linear, 0.5);
   EXPECT_EQ(nav_.state(), MissionState::kDriving);

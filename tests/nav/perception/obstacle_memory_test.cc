@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -155,6 +156,33 @@ TEST(ObstacleMemoryTest, TableTopStaysWhileTheFloorUnderItIsSeen) {
   // Under the top: free (the rays passed) and not an obstacle column below 0.6 m.
   EXPECT_EQ(memory.At({1.6f, 0.0f, 0.3f}), Occupancy::kFree);
   EXPECT_EQ(CountCellsIn(memory.OccupiedCells2D(0.02f, 0.6f), 1.0f, 4.0f, -1.0f, 1.0f), 0);
+}
+
+TEST(ObstacleMemoryTest, ForgetColumnsFreesOnlyTheDisc) {
+  const Camera camera;
+  ObstacleMemory memory;
+  const Box left{{2.02, 0.52, 0.0}, {2.32, 0.82, 1.2}};
+  const Box right{{2.02, -0.82, 0.0}, {2.32, -0.52, 1.2}};
+  camera.Insert(memory, Scene{true, {left, right}}, 0.0);
+  ASSERT_TRUE(memory.IsOccupied({2.03f, 0.67f, 0.3f}));
+  ASSERT_TRUE(memory.IsOccupied({2.03f, -0.67f, 0.3f}));
+  // Where a person stood beside the chair and walked off, out of the camera's view: a disc
+  // round the left box only.
+  EXPECT_GT(memory.ForgetColumns({2.17f, 0.67f}, 0.3f), 10u);
+  EXPECT_EQ(memory.At({2.03f, 0.67f, 0.3f}), Occupancy::kFree);
+  EXPECT_EQ(memory.At({2.03f, 0.67f, 1.1f}), Occupancy::kFree);  // the whole column
+  EXPECT_TRUE(memory.IsOccupied({2.03f, -0.67f, 0.3f}));
+  const Cells2D cells = memory.OccupiedCells2D(0.02f, 1.5f);
+  EXPECT_EQ(CountCellsIn(cells, 1.9f, 2.4f, 0.45f, 0.9f), 0);
+  EXPECT_GT(CountCellsIn(cells, 1.9f, 2.4f, -0.9f, -0.45f), 5);
+  // Forgetting is not a ray: seen again, the box is back at once.
+  camera.Insert(memory, Scene{true, {left, right}}, 0.0);
+  EXPECT_TRUE(memory.IsOccupied({2.03f, 0.67f, 0.3f}));
+  // Nothing to forget, bad input: nothing happens.
+  EXPECT_EQ(memory.ForgetColumns({-3.0f, 0.0f}, 0.3f), 0u);
+  EXPECT_EQ(memory.ForgetColumns({std::nanf(""), 0.0f}, 0.3f), 0u);
+  EXPECT_EQ(memory.ForgetColumns({2.17f, -0.67f}, -1.0f), 0u);
+  EXPECT_EQ(ObstacleMemory().ForgetColumns({0.0f, 0.0f}, 1.0f), 0u);
 }
 
 TEST(ObstacleMemoryTest, OccupiedCells2DFiltersByHeight) {

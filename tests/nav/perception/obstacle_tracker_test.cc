@@ -104,6 +104,41 @@ TEST(ObstacleTrackerTest, TwoPeopleKeepTheirOwnTracks) {
   for (const auto& m : moving) EXPECT_NEAR(m.velocity.norm(), m.position.x() > 2 ? 1.0 : 0.8, 0.12);
 }
 
+TEST(ObstacleTrackerTest, AWalkingPersonLeavesAVacatedTrail) {
+  ObstacleTracker tracker;
+  std::vector<VacatedDisc> vacated;
+  for (int k = 0; k <= 20; ++k) {  // 2 s at 10 Hz, walking +y at 1 m/s, 3 m ahead
+    const double t = 0.1 * k;
+    tracker.Update(At(t), PersonPoints({3.0, -1.0 + t}), Pose2(), Scan(true));
+    for (const VacatedDisc& d : tracker.TakeVacated()) vacated.push_back(d);
+  }
+  ASSERT_FALSE(vacated.empty());
+  // The first sighting, where the person stood before anyone knew they walk, is freed too.
+  EXPECT_NEAR(vacated.front().centre.y(), -1.0, 0.15);
+  const double now_y = tracker.tracks().front().position.y();
+  for (const VacatedDisc& d : vacated) {
+    EXPECT_NEAR(d.centre.x(), 3.0, 0.3);  // the seen half's centroid, nearer than the centre
+    EXPECT_GE(d.radius, TrackerOptions{}.min_radius_m);
+    // Never where the person still is.
+    EXPECT_GT(now_y - d.centre.y(), 2 * TrackerOptions{}.min_radius_m) << d.centre.y();
+  }
+  // Each point once.
+  for (std::size_t i = 1; i < vacated.size(); ++i) {
+    EXPECT_GT(vacated[i].centre.y() - vacated[i - 1].centre.y(), 0.05);
+  }
+  EXPECT_TRUE(tracker.TakeVacated().empty());
+}
+
+TEST(ObstacleTrackerTest, SomethingStandingStillLeavesNoTrail) {
+  ObstacleTracker tracker;
+  for (int k = 0; k <= 40; ++k) {
+    // A coat rack, its cluster's centre jittering by a few centimetres.
+    const double jitter = 0.04 * ((k % 3) - 1);
+    tracker.Update(At(0.1 * k), PersonPoints({2.0, 0.5 + jitter}), Pose2(), Scan(true));
+    EXPECT_TRUE(tracker.TakeVacated().empty()) << k;
+  }
+}
+
 TEST(ObstacleTrackerTest, BadPointsAreIgnored) {
   ObstacleTracker tracker;
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <vector>
 
 #include "nav/core/moving_obstacle.h"
 #include "nav/planning/local_controller.h"
@@ -33,10 +35,13 @@ double Gap(const Pose2& pose, const Eigen::Vector2d& centre, double radius) {
   return std::hypot(dx, dy) - radius;
 }
 
-// Drives the 10 m straight path for 15 s with the walker about; the smallest gap seen.
-double SmallestGap(const Walker& walker, bool tell_controller, double* progress = nullptr) {
+// Drives the path (10 m straight ahead by default) for 15 s with the walker about; the smallest
+// gap seen. `statuses` counts the controller's statuses.
+double SmallestGap(const Walker& walker, bool tell_controller, double* progress = nullptr,
+                   std::vector<Eigen::Vector2d> path = {{0, 0}, {10, 0}},
+                   std::map<ControlStatus, int>* statuses = nullptr) {
   LocalController controller(LocalControllerOptions{}, kChair);
-  controller.SetPath(PolylinePath({{0, 0}, {10, 0}}, 0.0));
+  controller.SetPath(PolylinePath(path, 0.0));
   const costmap::Costmap map({-4.0, -6.0}, 0.05, 320, 240, costmap::kFreeCost);
   ChairSim chair;
   chair.pose = Pose2(0, 0, 0);
@@ -51,6 +56,7 @@ double SmallestGap(const Walker& walker, bool tell_controller, double* progress 
       in.moving.push_back({walker.At(chair.time), walker.velocity, walker.radius, in.now});
     }
     const ControlOutput out = controller.Step(in);
+    if (statuses) ++(*statuses)[out.status];
     chair.Command(out.command);
     chair.Advance(0.1, [&](const Pose2& pose) {
       smallest = std::min(smallest, Gap(pose, walker.At(chair.time), walker.radius));
@@ -72,6 +78,17 @@ TEST(MovingObstacleTest, APersonWalkingAwayAheadIsFollowedNotFeared) {
   double progress = 0;
   EXPECT_GT(SmallestGap(walker, true, &progress), 0.05);
   EXPECT_GT(progress, 4.0);  // it keeps driving behind them
+}
+
+TEST(MovingObstacleTest, MakesWayForSomeoneWalkingAtTheWaitingChair) {
+  // The chair waits to turn left across the lane of someone walking towards it (people do not
+  // avoid the chair); their lane covers its left side.
+  const Walker walker{{5.0, 0.45}, {-1.0, 0.0}};
+  const std::vector<Eigen::Vector2d> turn_left = {{0, 0}, {0.4, 0}, {0.4, 3.0}};
+  EXPECT_LE(SmallestGap(walker, false, nullptr, turn_left), 0.0);  // blind, it is walked into
+  std::map<ControlStatus, int> statuses;
+  EXPECT_GT(SmallestGap(walker, true, nullptr, turn_left, &statuses), 0.0);
+  EXPECT_GT(statuses[ControlStatus::kYielding], 0);
 }
 
 }  // namespace
