@@ -1,5 +1,6 @@
 # The simulated RGB-D camera (Kinect v2 model): ray casting over a spatial index.
 add_library(hw_sim_camera STATIC
+  cpu_features.cc
   depth_camera.cc
   depth_rows.cc
   frame_shader.cc

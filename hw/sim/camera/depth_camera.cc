@@ -88,6 +88,15 @@ bool InAnyHoleBounds(const std::vector<PreparedHole>& holes, double x, double y)
   return false;
 }
 
+// Does some pixel of hits[u0, u1] have its best hit beyond z_near (so a candidate whose
+// bounding box starts at z_near may still be nearer there)?
+bool AnyFartherThan(double z_near, const RawHit* hits, int u0, int u1) {
+  for (int u = u0; u <= u1; ++u) {
+    if (z_near < hits[u].t) return true;
+  }
+  return false;
+}
+
 // One frame's ray caster: the floor analytically, the primitives from the view bins.
 class FrameCaster {
  public:
@@ -222,6 +231,9 @@ class FrameCaster {
       int u0 = 0;
       int u1 = -1;
       if (!bins_.RowSpan(index, v, &u0, &u1)) continue;
+      // Every test of this candidate starts with "z_near < best": where no pixel of the span
+      // passes it (a solid hidden behind nearer ones on this row), none of them can change.
+      if (!AnyFartherThan(bins_.candidate(index).z_near, hits, u0, u1)) continue;
       // Inside a face's run the slab test's answer is known, so only its depth is computed;
       // the pixels around the runs (the box's edges) take the full test.
       ViewBins::FaceRun runs[3];

@@ -6,9 +6,129 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "hw/sim/camera/cpu_features.h"
 
 namespace autochair::hw::sim {
 namespace {
+
+#if defined(__x86_64__)
+// EdgeJumps' SSE2 loop eight pixels at a time; returns where it stopped.
+[[gnu::target("avx2")]] int EdgeJumpsAvx2(const float* __restrict row, const float* __restrict up,
+                                          const float* __restrict down, float* __restrict jump,
+                                          int width) {
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  int u = 0;
+  for (; u + 8 <= width; u += 8) {
+    const __m256 c = _mm256_loadu_ps(row + u);
+    const __m256 l = _mm256_loadu_ps(row + u - 1), r = _mm256_loadu_ps(row + u + 1);
+    const __m256 a = _mm256_loadu_ps(up + u), b = _mm256_loadu_ps(down + u);
+    const __m256 dl = _mm256_and_ps(_mm256_cmp_ps(l, zero, _CMP_GT_OQ),
+                                    _mm256_and_ps(abs_mask, _mm256_sub_ps(l, c)));
+    const __m256 dr = _mm256_and_ps(_mm256_cmp_ps(r, zero, _CMP_GT_OQ),
+                                    _mm256_and_ps(abs_mask, _mm256_sub_ps(r, c)));
+    const __m256 da = _mm256_and_ps(_mm256_cmp_ps(a, zero, _CMP_GT_OQ),
+                                    _mm256_and_ps(abs_mask, _mm256_sub_ps(a, c)));
+    const __m256 db = _mm256_and_ps(_mm256_cmp_ps(b, zero, _CMP_GT_OQ),
+                                    _mm256_and_ps(abs_mask, _mm256_sub_ps(b, c)));
+    _mm256_storeu_ps(jump + u, _mm256_max_ps(_mm256_max_ps(dl, dr), _mm256_max_ps(da, db)));
+  }
+  return u;
+}
+
+// The low 64 bits of a * c per lane, c = (c_hi << 32) | c_lo.
+[[gnu::target("avx2")]] inline __m256i MulLo64(__m256i a, __m256i c_lo, __m256i c_hi) {
+  const __m256i low = _mm256_mul_epu32(a, c_lo);
+  const __m256i cross =
+      _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(a, 32), c_lo), _mm256_mul_epu32(a, c_hi));
+  return _mm256_add_epi64(low, _mm256_slli_epi64(cross, 32));
+}
+
+// Mix64 of four lanes.
+[[gnu::target("avx2")]] inline __m256i Mix64x4(__m256i z) {
+  const __m256i m1_lo = _mm256_set1_epi64x(0x1ce4e5b9LL), m1_hi = _mm256_set1_epi64x(0xbf58476dLL);
+  const __m256i m2_lo = _mm256_set1_epi64x(0x133111ebLL), m2_hi = _mm256_set1_epi64x(0x94d049bbLL);
+  z = MulLo64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 30)), m1_lo, m1_hi);
+  z = MulLo64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 27)), m2_lo, m2_hi);
+  return _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
+}
+
+// The noise loop's draws for pixels [u, u + 8 k) of a row, eight at a time (four 64-bit draws,
+// each serving two pixels, low half first): StandardNormalFromBits32's arithmetic. `spread` is
+// the counter of pixel u's pair. Returns where it stopped.
+[[gnu::target("avx2")]] int NoiseDrawsAvx2(std::uint64_t key, std::uint64_t spread,
+                                           const float* table, double* draw, int u, int width) {
+  const __m256i k = _mm256_set1_epi64x(static_cast<long long>(key));
+  // Counters wrap mod 2^64: unsigned products, then the same bits as lanes.
+  constexpr std::uint64_t kStep = PixelRandom::kPixelSpreadStep;
+  auto lane = [](std::uint64_t x) { return static_cast<long long>(x); };
+  __m256i s = _mm256_setr_epi64x(lane(spread), lane(spread + kStep), lane(spread + 2 * kStep),
+                                 lane(spread + 3 * kStep));
+  const __m256i advance = _mm256_set1_epi64x(lane(4 * kStep));
+  const __m256i fraction_mask = _mm256_set1_epi32(0xfffff);
+  const __m256d to_unit = _mm256_set1_pd(1.0 / 1048576.0);
+  for (; u + 8 <= width; u += 8, s = _mm256_add_epi64(s, advance)) {
+    const __m256i bits = Mix64x4(_mm256_xor_si256(k, s));  // 8 x 32 bits in pixel order
+    const __m256i bin = _mm256_srli_epi32(bits, 32 - kNormalTableBits);
+    const __m256i frac = _mm256_and_si256(bits, fraction_mask);
+    // Each bin's two table entries as one 8-byte load (four per gather), then split into the
+    // lower entries (low half) and the upper ones (high half).
+    const __m256i pairs = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    for (int half = 0; half < 2; ++half) {
+      const __m128i bins =
+          half == 0 ? _mm256_castsi256_si128(bin) : _mm256_extracti128_si256(bin, 1);
+      const __m256 entries =
+          _mm256_permutevar8x32_ps(_mm256_castsi256_ps(_mm256_i32gather_epi64(
+                                       reinterpret_cast<const long long*>(table), bins, 4)),
+                                   pairs);
+      const __m256d f =
+          _mm256_mul_pd(_mm256_cvtepi32_pd(half == 0 ? _mm256_castsi256_si128(frac)
+                                                     : _mm256_extracti128_si256(frac, 1)),
+                        to_unit);
+      const __m256d l = _mm256_cvtps_pd(_mm256_castps256_ps128(entries));
+      const __m256d h = _mm256_cvtps_pd(_mm256_extractf128_ps(entries, 1));
+      _mm256_storeu_pd(draw + u + 4 * half,
+                       _mm256_add_pd(l, _mm256_mul_pd(f, _mm256_sub_pd(h, l))));
+    }
+  }
+  return u;
+}
+
+// The encoding loop's SSE2 arithmetic eight pixels at a time (max_range below 32 m); returns
+// where it stopped.
+[[gnu::target("avx2")]] int EncodeAvx2(const double* z, const double* draw, const float* r_row,
+                                       double min_range, double max_range, std::uint16_t* depth_row,
+                                       int width) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d lo = _mm256_set1_pd(min_range), hi = _mm256_set1_pd(max_range);
+  const __m256d offset = _mm256_set1_pd(0.4), c0 = _mm256_set1_pd(0.0012),
+                c2 = _mm256_set1_pd(0.0019);
+  const __m256d mm = _mm256_set1_pd(1000.0), half = _mm256_set1_pd(0.5);
+  int u = 0;
+  for (; u + 8 <= width; u += 8) {
+    __m128i mm4[2];
+    for (int q = 0; q < 2; ++q) {
+      const int i = u + 4 * q;
+      const __m256d zu = _mm256_loadu_pd(z + i);
+      const __m256d e = _mm256_sub_pd(zu, offset);
+      const __m256d sigma = _mm256_add_pd(c0, _mm256_mul_pd(_mm256_mul_pd(c2, e), e));
+      const __m256d noisy = _mm256_add_pd(zu, _mm256_mul_pd(sigma, _mm256_loadu_pd(draw + i)));
+      const __m256d r = _mm256_cvtps_pd(_mm_loadu_ps(r_row + i));
+      const __m256d ok = _mm256_and_pd(_mm256_cmp_pd(r, zero, _CMP_GT_OQ),
+                                       _mm256_and_pd(_mm256_cmp_pd(noisy, lo, _CMP_GE_OQ),
+                                                     _mm256_cmp_pd(noisy, hi, _CMP_LE_OQ)));
+      mm4[q] =
+          _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_and_pd(ok, noisy), mm), half));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(depth_row + u), _mm_packs_epi32(mm4[0], mm4[1]));
+  }
+  return u;
+}
+#endif
 
 // Per pixel of a row, the largest depth jump to a 4-neighbour with a return (0 = none).
 // Written branch-free over restrict pointers so that it vectorises; row[-1] and row[width]
@@ -16,6 +136,9 @@ namespace {
 void EdgeJumps(const float* __restrict row, const float* __restrict up,
                const float* __restrict down, float* __restrict jump, int width) {
   int u = 0;
+#if defined(__x86_64__)
+  if (UseAvx2()) u = EdgeJumpsAvx2(row, up, down, jump, width);
+#endif
 #if defined(__SSE2__)
   // Four at a time by hand (the compiler does not): a mask in place of the multiply by 0 or 1
   // (the product with 1 is the value, with 0 it is +0, as the mask gives), MAXPS for the
@@ -139,6 +262,13 @@ void DepthRows::Finish(int v) {
     if ((first_pixel & 1) != 0) draw[u++] = NoiseNormal(rng_, first_pixel, normal_table);
     std::uint64_t spread = PixelRandom::Spread((first_pixel + u) >> 1,
                                                static_cast<std::uint32_t>(PixelStream::kNoise));
+#if defined(__x86_64__)
+    if (UseAvx2()) {
+      const int start = u;
+      u = NoiseDrawsAvx2(rng_.key(), spread, normal_table, draw, u, width);
+      spread += static_cast<std::uint64_t>((u - start) / 2) * PixelRandom::kPixelSpreadStep;
+    }
+#endif
     for (; u + 2 <= width; u += 2, spread += PixelRandom::kPixelSpreadStep) {
       const std::uint64_t bits = rng_.FromSpread(spread);
       draw[u] = StandardNormalFromBits32(static_cast<std::uint32_t>(bits), normal_table);
@@ -157,6 +287,9 @@ void DepthRows::Finish(int v) {
   // of frame_hash_test catch a mismatch); the millimetres fit the signed 16-bit pack when
   // max_range is below 32 m.
   if (max_range < 32.0) {
+#if defined(__x86_64__)
+    if (UseAvx2()) u = EncodeAvx2(z, draw, r_row, min_range, max_range, depth_row, width);
+#endif
     const __m128d zero = _mm_setzero_pd();
     const __m128d lo = _mm_set1_pd(min_range), hi = _mm_set1_pd(max_range);
     const __m128d offset = _mm_set1_pd(0.4), c0 = _mm_set1_pd(0.0012), c2 = _mm_set1_pd(0.0019);

@@ -1,5 +1,11 @@
 #include "hw/sim/camera/frame_shader.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "hw/sim/camera/cpu_features.h"
+
 namespace autochair::hw::sim {
 FrameShader::FrameShader(const RayCaster& caster, std::span<const Primitive> dynamic)
     : caster_(caster),
@@ -141,6 +147,114 @@ inline __m128 CellValue4(__m128i key, __m128i ix, __m128i iy) {
 }
 #endif
 
+#if defined(__x86_64__)
+// A paint face's shading constants, for the AVX2 loop below.
+struct PaintFace {
+  double ux, uy, u0, vx, vy, vz, v0;
+  float lit[3];
+  std::uint32_t coarse_key, fine_key;
+};
+
+// FloorToInt2 for four values.
+[[gnu::target("avx2")]] inline __m128i FloorToInt4(__m256d x) {
+  constexpr double kShift = 1048576.0;
+  x = _mm256_min_pd(x, _mm256_set1_pd(kShift - 1));
+  x = _mm256_max_pd(x, _mm256_set1_pd(-kShift));
+  return _mm_sub_epi32(_mm256_cvttpd_epi32(_mm256_add_pd(x, _mm256_set1_pd(kShift))),
+                       _mm_set1_epi32(static_cast<int>(kShift)));
+}
+
+// CellValue4 for eight lanes.
+[[gnu::target("avx2")]] inline __m256 CellValue8(__m256i key, __m256i ix, __m256i iy) {
+  __m256i h = _mm256_xor_si256(
+      _mm256_xor_si256(key, _mm256_mullo_epi32(ix, _mm256_set1_epi32(0x9e3779b1U))),
+      _mm256_mullo_epi32(iy, _mm256_set1_epi32(0x85ebca77U)));
+  h = _mm256_xor_si256(h, _mm256_srli_epi32(h, 16));
+  h = _mm256_mullo_epi32(h, _mm256_set1_epi32(0x7feb352dU));
+  h = _mm256_xor_si256(h, _mm256_srli_epi32(h, 15));
+  h = _mm256_mullo_epi32(h, _mm256_set1_epi32(static_cast<int>(0x846ca68bU)));
+  h = _mm256_xor_si256(h, _mm256_srli_epi32(h, 16));
+  return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(h, 8)),
+                       _mm256_set1_ps(1.0f / 16777216.0f));
+}
+
+// The paint cells (fine, 4 cm) of pixels i..i+3: the SSE2 cells2's arithmetic four wide.
+[[gnu::target("avx2")]] inline void PaintCells4(const PaintFace& f, const RawHit* hits,
+                                                const PixelRay* rays, const __m256d o[3], int i,
+                                                __m128i* a, __m128i* b) {
+  const __m256d t = _mm256_set_pd(hits[i + 3].t, hits[i + 2].t, hits[i + 1].t, hits[i].t);
+  const PixelRay* r = rays + i;
+  const __m256d dx = _mm256_set_pd(r[3].d.x(), r[2].d.x(), r[1].d.x(), r[0].d.x());
+  const __m256d dy = _mm256_set_pd(r[3].d.y(), r[2].d.y(), r[1].d.y(), r[0].d.y());
+  const __m256d dz = _mm256_set_pd(r[3].d.z(), r[2].d.z(), r[1].d.z(), r[0].d.z());
+  const __m256d x = _mm256_add_pd(o[0], _mm256_mul_pd(t, dx));
+  const __m256d y = _mm256_add_pd(o[1], _mm256_mul_pd(t, dy));
+  const __m256d z = _mm256_add_pd(o[2], _mm256_mul_pd(t, dz));
+  const __m256d u = _mm256_add_pd(
+      _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f.ux), x), _mm256_mul_pd(_mm256_set1_pd(f.uy), y)),
+      _mm256_set1_pd(f.u0));
+  const __m256d v =
+      _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f.vx), x),
+                                                _mm256_mul_pd(_mm256_set1_pd(f.vy), y)),
+                                  _mm256_mul_pd(_mm256_set1_pd(f.vz), z)),
+                    _mm256_set1_pd(f.v0));
+  const __m256d scale = _mm256_set1_pd(25.0);  // kCellScale<kPaint>
+  *a = FloorToInt4(_mm256_mul_pd(u, scale));
+  *b = FloorToInt4(_mm256_mul_pd(v, scale));
+}
+
+// The paint loop of ShadeFaceRun eight pixels at a time: the same values in the same order,
+// so the same bits. Returns how many of the n pixels it shaded (a multiple of 8).
+[[gnu::target("avx2")]] int ShadePaintAvx2(const PaintFace& f, const RawHit* hits,
+                                           const PixelRay* rays, int n, const Eigen::Vector3d& o,
+                                           float* rgb) {
+  const __m256d origin[3] = {_mm256_set1_pd(o.x()), _mm256_set1_pd(o.y()), _mm256_set1_pd(o.z())};
+  const __m256i fine_key = _mm256_set1_epi32(static_cast<int>(f.fine_key));
+  const __m256i coarse_key = _mm256_set1_epi32(static_cast<int>(f.coarse_key));
+  const __m256i last = _mm256_set1_epi32(7);
+  __m256i memo_a = _mm256_setzero_si256(), memo_b = _mm256_setzero_si256();
+  __m256 memo_value = _mm256_setzero_ps();
+  bool have_memo = false;
+  const float r = f.lit[0], g = f.lit[1], b = f.lit[2];
+  const __m256 lit0 = _mm256_setr_ps(r, g, b, r, g, b, r, g);
+  const __m256 lit1 = _mm256_setr_ps(b, r, g, b, r, g, b, r);
+  const __m256 lit2 = _mm256_setr_ps(g, b, r, g, b, r, g, b);
+  const __m256i spread0 = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2);
+  const __m256i spread1 = _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5);
+  const __m256i spread2 = _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7);
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    __m128i a0, b0, a1, b1;
+    PaintCells4(f, hits, rays, origin, i, &a0, &b0);
+    PaintCells4(f, hits, rays, origin, i + 4, &a1, &b1);
+    const __m256i a = _mm256_set_m128i(a1, a0);
+    const __m256i bb = _mm256_set_m128i(b1, b0);
+    const __m256i ca = _mm256_srai_epi32(a, 3);
+    const __m256i cb = _mm256_srai_epi32(bb, 3);
+    const __m256 fine = CellValue8(fine_key, a, bb);
+    const int same = _mm256_movemask_epi8(
+        _mm256_and_si256(_mm256_cmpeq_epi32(ca, memo_a), _mm256_cmpeq_epi32(cb, memo_b)));
+    __m256 coarse = memo_value;
+    if (!have_memo || same != -1) {
+      coarse = CellValue8(coarse_key, ca, cb);
+      memo_a = _mm256_permutevar8x32_epi32(ca, last);
+      memo_b = _mm256_permutevar8x32_epi32(cb, last);
+      memo_value = _mm256_permutevar8x32_ps(coarse, last);
+      have_memo = true;
+    }
+    // 0.86f + 0.18f * coarse + 0.08f * fine, as written; then Scaled(f.lit, p) as 24 floats.
+    const __m256 p = _mm256_add_ps(
+        _mm256_add_ps(_mm256_set1_ps(0.86f), _mm256_mul_ps(_mm256_set1_ps(0.18f), coarse)),
+        _mm256_mul_ps(_mm256_set1_ps(0.08f), fine));
+    float* out = rgb + 3 * i;
+    _mm256_storeu_ps(out, _mm256_mul_ps(lit0, _mm256_permutevar8x32_ps(p, spread0)));
+    _mm256_storeu_ps(out + 8, _mm256_mul_ps(lit1, _mm256_permutevar8x32_ps(p, spread1)));
+    _mm256_storeu_ps(out + 16, _mm256_mul_ps(lit2, _mm256_permutevar8x32_ps(p, spread2)));
+  }
+  return i;
+}
+#endif
+
 }  // namespace
 
 template <Material M>
@@ -190,6 +304,21 @@ void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay
       *b = FloorToInt2(_mm_mul_pd(v, scale));
     };
     if constexpr (M == Material::kPaint) {
+#if defined(__x86_64__)
+      if (UseAvx2()) {
+        const PaintFace pf{f.ux,
+                           f.uy,
+                           f.u0,
+                           f.vx,
+                           f.vy,
+                           f.vz,
+                           f.v0,
+                           {f.lit.r, f.lit.g, f.lit.b},
+                           f.texture.keys[0],
+                           f.texture.keys[1]};
+        i = ShadePaintAvx2(pf, hits, rays, n, o, rgb);
+      }
+#endif
       // Four pixels at a time: their four fine cells hashed at once, and the coarse cell (8 x 8
       // fine ones, so mostly shared by all four and by the previous four) hashed only when one
       // of them leaves the last coarse cell.

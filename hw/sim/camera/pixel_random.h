@@ -43,6 +43,8 @@ class PixelRandom {
     return counter * kSpreadFactor;
   }
   std::uint64_t FromSpread(std::uint64_t spread) const { return Mix64(key_ ^ spread); }
+  // The frame's key: FromSpread(s) == Mix64(key() ^ s), for loops that hash several at once.
+  std::uint64_t key() const { return key_; }
   std::uint64_t Bits(std::uint32_t pixel, PixelStream stream) const {
     return Bits(pixel, static_cast<std::uint32_t>(stream));
   }

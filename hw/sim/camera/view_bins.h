@@ -10,6 +10,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "hw/sim/camera/cpu_features.h"
 
 #include "hw/sim/camera/ray_caster.h"
 #include "hw/sim/camera/ray_geometry.h"
@@ -84,6 +89,42 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
   return {d, {ix, iy, iz}};
 }
 
+#if defined(__x86_64__)
+// MakeRowRays' SSE2 loop four pixels at a time; returns where it stopped.
+[[gnu::target("avx2")]] inline int MakeRowRaysAvx2(const Eigen::Vector3d& row,
+                                                   const double* const column[3], int n,
+                                                   PixelRay* out, bool level_z) {
+  const __m256d one = _mm256_set1_pd(1.0);
+  const __m256d rx = _mm256_set1_pd(row.x()), ry = _mm256_set1_pd(row.y());
+  const __m256d rz = _mm256_set1_pd(row.z());
+  const __m256d row_iz = _mm256_div_pd(one, rz);
+  int u = 0;
+  for (; u + 4 <= n; u += 4) {
+    const __m256d dx = _mm256_add_pd(rx, _mm256_loadu_pd(column[0] + u));
+    const __m256d dy = _mm256_add_pd(ry, _mm256_loadu_pd(column[1] + u));
+    const __m256d dz = level_z ? rz : _mm256_add_pd(rz, _mm256_loadu_pd(column[2] + u));
+    const __m256d ix = _mm256_div_pd(one, dx);
+    const __m256d iy = _mm256_div_pd(one, dy);
+    const __m256d iz = level_z ? row_iz : _mm256_div_pd(one, dz);
+    // Lanes (0, 2) and (1, 3) of the pairs [dx dy], [dz ix], [iy iz].
+    const __m256d p0 = _mm256_unpacklo_pd(dx, dy), q0 = _mm256_unpackhi_pd(dx, dy);
+    const __m256d p1 = _mm256_unpacklo_pd(dz, ix), q1 = _mm256_unpackhi_pd(dz, ix);
+    const __m256d p2 = _mm256_unpacklo_pd(iy, iz), q2 = _mm256_unpackhi_pd(iy, iz);
+    auto* a = reinterpret_cast<double*>(&out[u]);
+    auto* b = reinterpret_cast<double*>(&out[u + 1]);
+    auto* c = reinterpret_cast<double*>(&out[u + 2]);
+    auto* d = reinterpret_cast<double*>(&out[u + 3]);
+    _mm256_storeu2_m128d(c, a, p0);
+    _mm256_storeu2_m128d(c + 2, a + 2, p1);
+    _mm256_storeu2_m128d(c + 4, a + 4, p2);
+    _mm256_storeu2_m128d(d, b, q0);
+    _mm256_storeu2_m128d(d + 2, b + 2, q1);
+    _mm256_storeu2_m128d(d + 4, b + 4, q2);
+  }
+  return u;
+}
+#endif
+
 // The rays of one image row: out[u] = MakePixelRay(row + (column[0][u], column[1][u],
 // column[2][u])), two pixels at a time where SSE2 is there (the same sums and quotients, so the
 // same bits).
@@ -95,6 +136,9 @@ inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3
 #if defined(__SSE2__)
   static_assert(sizeof(PixelRay) == 6 * sizeof(double) && offsetof(PixelRay, inv) == 24,
                 "PixelRay is d then inv, six doubles");
+#if defined(__x86_64__)
+  if (UseAvx2()) u = MakeRowRaysAvx2(row, column, n, out, level && row.z() != 0);
+#endif
   const __m128d one = _mm_set1_pd(1.0);
   const __m128d rx = _mm_set1_pd(row.x()), ry = _mm_set1_pd(row.y()), rz = _mm_set1_pd(row.z());
   const bool level_z = level && row.z() != 0;

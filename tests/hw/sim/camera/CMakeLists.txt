@@ -1,5 +1,6 @@
 autochair_gtest(hw_camera_tests unit
   camera_timing_test.cc
+  cpu_features_test.cc
   depth_camera_test.cc
   frame_hash_test.cc
   frame_shader_test.cc

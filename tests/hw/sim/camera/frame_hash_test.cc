@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hw/sim/bundled_worlds.h"
+#include "hw/sim/camera/cpu_features.h"
 #include "hw/sim/camera/depth_camera.h"
 #include "hw/sim/camera/frame_shader.h"
 #include "hw/sim/camera/surface_texture.h"
@@ -96,6 +97,18 @@ TEST_P(BundledWorldFrames, TwoRunsAndBothRenderersGiveTheSameBytes) {
     EXPECT_EQ(d[i].labels, a[i].labels) << "view " << i;
     EXPECT_EQ(d[i].true_depth, a[i].true_depth) << "view " << i;
   }
+}
+
+// The AVX2 loops (chosen at run time) and the SSE2 ones give the same bytes, so a frame does not
+// depend on the machine. On a CPU without AVX2 both runs take the SSE2 paths.
+TEST_P(BundledWorldFrames, BaselineAndAvx2PathsGiveTheSameBytes) {
+  auto world = LoadBundledWorld(GetParam());
+  ASSERT_TRUE(world.ok()) << world.status().message();
+  const std::vector<FrameHashes> best = HashViews(*world, DepthCameraOptions{});
+  CapSimdLevel(SimdLevel::kBaseline);
+  const std::vector<FrameHashes> baseline = HashViews(*world, DepthCameraOptions{});
+  CapSimdLevel(SimdLevel::kAvx2);
+  EXPECT_EQ(best, baseline);
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, BundledWorldFrames,
