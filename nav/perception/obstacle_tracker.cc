@@ -64,7 +64,11 @@ std::vector<ObstacleTracker::Cluster> ObstacleTracker::Clusters(
     if (count < options_.min_cluster_points || extent.maxCoeff() > options_.max_cluster_size_m) {
       continue;
     }
-    out.push_back({sum / count, 0.5 * extent.norm()});
+    // Half the larger side, not of the diagonal: a person's visible half-disc spans their
+    // width across the view and half of it in depth, so the diagonal would add 0.03 m to a
+    // 0.25 m person, and two lanes of people in a 2 m corridor would leave a waiting chair no
+    // room between them.
+    out.push_back({sum / count, 0.5 * extent.maxCoeff()});
   }
   return out;
 }

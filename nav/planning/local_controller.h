@@ -81,7 +81,7 @@ struct LocalControllerOptions {
   // Making way: people do not avoid the chair. When it cannot go on and someone walking is
   // predicted to come within yield_gap_m of it standing still within yield_horizon_s, it moves
   // (slowly, forwards, sideways in an arc, or back) to where they will pass it.
-  double yield_horizon_s = 3.0;  // s
+  double yield_horizon_s = 5.0;  // s
   double yield_gap_m = 0.1;      // m
   double yield_speed = 0.3;      // m/s
 

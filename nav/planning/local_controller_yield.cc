@@ -18,8 +18,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kMoveShare = 0.5;
 // Gaps beyond this count the same: further off than this the person surely passes, m.
 constexpr double kEnoughGapM = 0.4;
-// A move must gain this much score over standing still (see YieldScore: 0.05 m of miss, or 5%
-// of the horizon more before contact).
+// A move must gain this much score over standing still (see YieldScore), m of gap.
 constexpr double kMinGain = 0.05;
 // Reversing is blind (the camera looks forwards): it must gain this much more.
 constexpr double kReversePenalty = 0.1;
@@ -53,10 +52,12 @@ LocalController::PeopleGap LocalController::MovingGap(const Pose2& pose, const P
 }
 
 double LocalController::YieldScore(const PeopleGap& g) const {
-  // Missing everyone beats any contact; then the wider miss, or the later contact (time to get
-  // further, for the person to see the chair and step aside).
-  if (std::isinf(g.contact_s)) return 1.0 + std::min(g.gap, kEnoughGapM);
-  return std::min(g.contact_s, options_.yield_horizon_s) / options_.yield_horizon_s;
+  // Only a move that misses everyone counts, by how wide (beyond kEnoughGapM all the same). A
+  // move that meets them later is no way out: it runs ahead of them along their way (a chase a
+  // chair loses), or turns its corners into their lane. Then the chair stands, which at least
+  // is plain to see.
+  if (!std::isinf(g.contact_s) || g.gap <= 0) return 0.0;
+  return std::min(g.gap, kEnoughGapM) + kEnoughGapM;
 }
 
 std::optional<Twist> LocalController::Yield(const Pose2& start, const Twist& from) const {
