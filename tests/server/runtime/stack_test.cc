@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
+#include <optional>
 
 #include "nav/core/clock.h"
 #include "server/runtime/lockstep_runner.h"
@@ -82,6 +84,50 @@ TEST(StackTest, TheObstacleMemoryIsInTheMapFrame) {
     if (std::abs(c.x() - 10.0f) < 0.3) ++east_wall;
   }
   EXPECT_GT(east_wall, 10);
+}
+
+// Hands the perception stage a disc to forget, once, when told to (as the navigation stage does
+// with the ground a tracked person walked and left).
+class VacateOnce final : public Stage {
+ public:
+  std::string_view name() const override { return "vacate-once"; }
+  void Step(const TickContext&, RuntimeState& state) override {
+    if (disc) state.vacated.push_back(*disc);
+    disc.reset();
+  }
+  std::optional<nav::perception::VacatedDisc> disc;
+};
+
+TEST(StackTest, WhereSomeoneWalkedAndLeftIsForgottenByTheMemory) {
+  SimStack run;
+  ASSERT_TRUE(run.devices);
+  auto vacate = std::make_unique<VacateOnce>();
+  VacateOnce& once = *vacate;
+  run.runtime.AddStage(std::move(vacate));
+  LockstepRunner runner(run.runtime, run.clock);
+  runner.RunFor(std::chrono::seconds(3));
+  // Turned round, the chair no longer sees the east wall it remembers (as a person walking off
+  // behind it would be remembered).
+  run.runtime.Post(GoalCommand{{{nav::Pose2(4.0, 5.0, M_PI), ""}}, "test"});
+  runner.RunFor(std::chrono::seconds(6));
+  ASSERT_GT(std::abs(run.runtime.state().map_T_base->value.yaw()), 2.0);
+  const auto near_east_wall = [&] {
+    int n = 0;
+    for (const Eigen::Vector2f& c : run.runtime.state().memory_cells->centres) {
+      if (std::abs(c.x() - 10.0f) < 0.3f && std::abs(c.y() - 5.0f) < 0.4f) ++n;
+    }
+    return n;
+  };
+  ASSERT_TRUE(run.runtime.state().memory_cells);
+  ASSERT_GT(near_east_wall(), 5);
+  once.disc = nav::perception::VacatedDisc{{10.0, 5.0}, 0.5};
+  runner.Step();  // the disc is handed over at the end of this tick ...
+  runner.Step();  // ... and forgotten at the start of the next
+  EXPECT_TRUE(run.runtime.state().vacated.empty());
+  EXPECT_EQ(near_east_wall(), 0);
+  EXPECT_FALSE(run.runtime.state().memory_cells->centres.empty());  // the rest is kept
+  runner.RunFor(std::chrono::seconds(1));
+  EXPECT_EQ(near_east_wall(), 0);  // out of view, it does not come back
 }
 
 TEST(StackTest, LockstepRunsAreRepeatable) {
