@@ -9,6 +9,7 @@ foreach(component common octree filters search kdtree sample_consensus segmentat
 endforeach()
 add_library(nav_doors STATIC
   cloud_prep.cc
+  door_candidate.cc
   door_detector.cc
   door_edges.cc
   door_estimate.cc

@@ -19,9 +19,22 @@ struct DoorCandidate {
   int support_right = 0;
   int points_used = 0;           // full-resolution points of the segments (and leaf) involved
   std::optional<WallLine> leaf;  // double-plane: the leaf's plane, which may hide its hinge side
+  // Double-plane: unit direction from the hinge along the leaf, toward its free end.
+  std::optional<Eigen::Vector2f> leaf_direction;
+  bool hinge_left = false;  // double-plane: the hinge is the left edge (t_left)
 
   float width() const { return t_right - t_left; }
 };
+
+// The way straight through the opening, unit, away from the wall's viewpoint side: the wall's
+// -normal, unless a leaf leans over the opening (open less than 90 degrees, on either side):
+// then the free passage is the band between the leaf and the line through the other edge
+// parallel to it, and the way through runs along the leaf.
+Eigen::Vector2f PassageAxis(const DoorCandidate& c);
+
+// The width of that straight passage, m: the clear width, or across a leaning leaf's band
+// width * sin(leaf angle from the wall).
+float PassageWidth(const DoorCandidate& c);
 
 // How far a voxel centroid may lie inside the points it stands for, m: the margin by which a
 // coarse segment's ends are widened to find its full-resolution points.

@@ -25,6 +25,8 @@ Door ToDoor(const DoorCandidate& c, float confidence) {
   d.centre = 0.5f * (d.left + d.right);
   d.width_m = c.width();
   d.normal = c.line.normal;
+  d.axis = PassageAxis(c);
+  d.passage_width_m = PassageWidth(c);
   d.kind = c.kind;
   d.confidence = confidence;
   d.points_used = c.points_used;

@@ -25,16 +25,35 @@ bool DoorEstimate::Add(const DoorSighting& s) {
   left_ += w * (l - left_);
   right_ += w * (r - right_);
   confidence_ += w * (s.confidence - confidence_);
+  // Axes are lines: each one is taken in the sense of the mean so far, square when it has none.
+  Eigen::Vector2d axis = s.axis;
+  if (axis.squaredNorm() < 1e-12) {
+    const Eigen::Vector2d along = s.right - s.left;
+    axis = Eigen::Vector2d(-along.y(), along.x());
+  }
+  axis.normalize();
+  if (count_ > 0 && axis.dot(axis_sum_) < 0) axis = -axis;
+  axis_sum_ = count_ == 0 ? axis : Eigen::Vector2d(axis_sum_ + w * (axis - axis_sum_));
+  const double passage = s.passage_width > 0 ? s.passage_width : (s.right - s.left).norm();
+  passage_width_ = count_ == 0 ? passage : passage_width_ + w * (passage - passage_width_);
   last_seen_ = s.stamp;
   ++count_;
   return true;
 }
 
 Eigen::Vector2d DoorEstimate::AxisFrom(const Eigen::Vector2d& from) const {
-  const Eigen::Vector2d along = right_ - left_;
-  Eigen::Vector2d n(-along.y(), along.x());
+  Eigen::Vector2d n = axis_sum_;
+  if (n.squaredNorm() < 1e-12) {
+    const Eigen::Vector2d along = right_ - left_;
+    n = Eigen::Vector2d(-along.y(), along.x());
+  }
   n.normalize();
-  return n.dot(centre() - from) >= 0 ? n : Eigen::Vector2d(-n);
+  // The sense: away from `from`, judged square to the edges (an axis along a leaning leaf may
+  // point past a chair standing well to one side).
+  const Eigen::Vector2d along = right_ - left_;
+  const Eigen::Vector2d square(-along.y(), along.x());
+  const double side = square.dot(centre() - from);
+  return (n.dot(square) >= 0) == (side >= 0) ? n : Eigen::Vector2d(-n);
 }
 
 }  // namespace autochair::nav::doors

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 
 #include "nav/core/time.h"
 
@@ -12,6 +13,9 @@ struct DoorSighting {
   Eigen::Vector2d right = Eigen::Vector2d::Zero();
   double confidence = 0.0;  // the detector's, 0..1
   Time stamp{};
+  // The straight way through (the detector's Door::axis), unit; zero: square to the edges.
+  Eigen::Vector2d axis = Eigen::Vector2d::Zero();
+  double passage_width = 0.0;  // m, the width of that straight passage; 0: the clear width
 };
 
 // The door a traversal goes through, refined as the chair gets nearer: the first sighting
@@ -34,8 +38,11 @@ class DoorEstimate {
   double width() const { return (right_ - left_).norm(); }
   double confidence() const { return confidence_; }
   Time last_seen() const { return last_seen_; }
-  // The unit normal of the opening pointing away from `from`: the way through it from there.
+  // The straight way through the opening pointing away from `from`, unit: square to the edges,
+  // or along a leaf leaning over the opening when the sightings say so (their mean axis).
   Eigen::Vector2d AxisFrom(const Eigen::Vector2d& from) const;
+  // The width of the straight passage along that axis, m (the clear width when square).
+  double passage_width() const { return std::min(passage_width_, width()); }
 
  private:
   double gate_m_;
@@ -43,6 +50,8 @@ class DoorEstimate {
   Eigen::Vector2d left_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d right_ = Eigen::Vector2d::Zero();
   double confidence_ = 0.0;
+  Eigen::Vector2d axis_sum_ = Eigen::Vector2d::Zero();  // weighted sum of the sightings' axes
+  double passage_width_ = 0.0;
   Time last_seen_{};
   int count_ = 0;
 };

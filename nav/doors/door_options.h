@@ -37,8 +37,9 @@ struct DoorOptions {
   double edge_max_behind = 0.0;  // edge points lie at most this far behind the wall's face, m:
                                  // a jamb's side face, seen at an angle, would pull the edge in
   // (3) Validation.
-  double width_margin = 0.10;       // an opening must be chair.width + this wide, m
-  double max_width = 1.80;          // wider gaps are not doors (double doorways are ~1.5 m), m
+  double width_margin = 0.10;  // an opening must be chair.width + this wide, m
+  double max_width = 2.0;      // wider gaps are not doors: hall entrances and double doorways reach
+                               // 1.8 m, and a jamb-less edge measures up to ~0.1 m wide, m
   double opening_margin = 0.04;     // the opening tested for stray points is inset by this, m
   double opening_depth = 0.25;      // ... and reaches this far either side of the wall, m
   int max_stray_points = 15;        // more points inside the opening below band_max_z: blocked

@@ -8,23 +8,36 @@
 namespace autochair::nav::doors {
 
 std::vector<Pose2> DoorPath(const Pose2& start, const Eigen::Vector2d& centre,
-                            const Eigen::Vector2d& axis, const DoorPathOptions& o) {
+                            const Eigen::Vector2d& axis, const DoorPathOptions& options,
+                            const std::optional<Eigen::Vector2d>& square) {
   const Eigen::Vector2d a = axis.normalized();
+  DoorPathOptions o = options;
+  if (square && square->norm() > 1e-9) {
+    const double stretch = 1.0 / std::max(std::abs(a.dot(square->normalized())), 0.5);
+    o.approach_m *= stretch;
+    o.min_approach_m *= stretch;
+    o.exit_m *= stretch;
+  }
   const double yaw = std::atan2(a.y(), a.x());
   const Eigen::Vector2d f = start.translation() - centre;
   const double along = f.dot(a);
   const double across = a.x() * f.y() - a.y() * f.x();
   const bool on_line = std::abs(across) < o.on_line_m &&
                        std::abs(NormalizeAngle(start.yaw() - yaw)) < o.on_line_rad && along < 0;
+  const Eigen::Vector2d exit = centre + o.exit_m * a;
   std::vector<Eigen::Vector2d> corners{start.translation()};
-  if (!on_line) {
+  if (along > -o.commit_m) {
+    corners.push_back(exit);
+  } else if (!on_line) {
     // The run starts approach_m before the opening, or where the chair is when nearer (then it
     // steps sideways onto the line), never closer than min_approach_m.
     const double run = std::max(o.min_approach_m, std::min(o.approach_m, -along));
     corners.push_back(centre - run * a);
   }
-  if (along < 0) corners.push_back(centre);
-  corners.push_back(centre + o.exit_m * a);
+  if (along <= -o.commit_m) {
+    corners.push_back(centre);
+    corners.push_back(exit);
+  }
 
   std::vector<Pose2> poses{start};
   for (std::size_t i = 1; i < corners.size(); ++i) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "nav/core/options.h"
@@ -18,6 +19,10 @@ struct DoorPathOptions {
   double on_line_m = 0.12;      // the chair is on the run within this of its line, m
   double on_line_rad = 0.35;    // ... and this of its heading, rad
   double spacing_m = 0.05;      // between path poses, m
+  // Once the axle is this near the opening's line, or past it, the chair's front is in the frame:
+  // replans go straight on to the exit from where it is, never back to the run's start (which
+  // would turn it round in the doorway), m.
+  double commit_m = 0.3;
 
   template <class V>
   void VisitFields(V& v) {
@@ -28,13 +33,21 @@ struct DoorPathOptions {
     v.Field("on_line_m", on_line_m, "on the run within this of its line, m", Range{0.01, 1});
     v.Field("on_line_rad", on_line_rad, "... and this of its heading, rad", Range{0.01, 1.5});
     v.Field("spacing_m", spacing_m, "between path poses, m", Range{0.01, 0.5});
+    v.Field("commit_m", commit_m, "this near the opening or past it, go straight on to the exit, m",
+            Range{0, 2});
   }
 };
 
 // The path from `start` through the opening at `centre` along `axis` (unit, the way through):
 // to the start of the straight run (unless the chair is on it already), then straight through
-// to the exit, every pose heading along its segment and the exit along the axis.
+// to the exit, every pose heading along its segment and the exit along the axis. Within
+// commit_m of the opening's line or beyond it, straight from `start` to the exit.
+// `square`, when given, is the opening's unit normal: an axis tilted from it (along a leaf leaning
+// over the opening) has its runs lengthened by 1 / cos(tilt), so that the run still starts
+// approach_m before the opening's line and ends exit_m beyond it (the tilt counted up to 60
+// degrees).
 std::vector<Pose2> DoorPath(const Pose2& start, const Eigen::Vector2d& centre,
-                            const Eigen::Vector2d& axis, const DoorPathOptions& options = {});
+                            const Eigen::Vector2d& axis, const DoorPathOptions& options = {},
+                            const std::optional<Eigen::Vector2d>& square = std::nullopt);
 
 }  // namespace autochair::nav::doors

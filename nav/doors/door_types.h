@@ -23,6 +23,10 @@ struct Door {
   Eigen::Vector2f centre = Eigen::Vector2f::Zero();   // midpoint of the edges
   float width_m = 0.0f;                               // |left - right|, the clear opening
   Eigen::Vector2f normal = Eigen::Vector2f::UnitX();  // unit, pointing toward the viewpoint
+  // The straight way through, unit, away from the viewpoint: -normal, or along a leaf that leans
+  // over the opening (open less than 90 degrees), which leaves passage_width_m across it.
+  Eigen::Vector2f axis = -Eigen::Vector2f::UnitX();
+  float passage_width_m = 0.0f;  // m, at most width_m
   DoorKind kind = DoorKind::kSinglePlane;
   float confidence = 0.0f;  // 0..1: edge support and emptiness of the opening
   int points_used = 0;      // wall (and leaf) points behind the edges, input resolution

@@ -37,13 +37,20 @@ OpeningCounts CountOpening(const DoorCandidate& c, const std::vector<Eigen::Vect
   const float view_across = c.line.Across(viewpoint);
   // A leaf hides the strip behind it from one side; that is its hinge edge, not an occluder.
   const auto leaf_band = static_cast<float>(options.ransac_distance);
+  // The leaf itself, from its hinge on: a leaf open less than 90 degrees sweeps over the
+  // opening's box on its side, but it is the door, not something standing in it.
+  const Eigen::Vector2f hinge = c.line.PointAt(c.hinge_left ? c.t_left : c.t_right);
+  auto on_leaf = [&](const Eigen::Vector2f& p) {
+    return c.leaf && c.leaf_direction && std::abs(c.leaf->Across(p)) <= leaf_band &&
+           (p - hinge).dot(*c.leaf_direction) > -leaf_band;
+  };
   for (const Eigen::Vector3f& p3 : points) {
     if (p3.z() >= header) continue;
     const Eigen::Vector2f p = p3.head<2>();
     const float across = c.line.Across(p);
     if (std::abs(across) <= depth) {
       const float t = c.line.Along(p);
-      if (t <= t_lo || t >= t_hi) continue;
+      if (t <= t_lo || t >= t_hi || on_leaf(p)) continue;
       ++(p3.z() < band_hi ? counts.stray : counts.header);
     } else if (across > depth && across < view_across && p3.z() >= band_lo &&
                !(c.leaf && std::abs(c.leaf->Across(p)) <= leaf_band)) {
@@ -87,7 +94,7 @@ Validation ValidateCandidate(const DoorCandidate& c, const OpeningCounts& counts
   if (counts.header > options.max_header_points) return v;
   v.confidence *= Headroom(counts.header, options.max_header_points);
   v.verdict = Verdict::kTooNarrow;
-  if (c.width() < min_width) return v;
+  if (PassageWidth(c) < min_width) return v;
   v.verdict = Verdict::kDoor;
   return v;
 }

@@ -35,8 +35,9 @@ struct Validation {
   float confidence = 0.0f;  // 0..1
 };
 
-// Step 3, in order: nothing hides the opening, nothing stands in it, no header below
-// min_header_height, and at least min_width (the chair's width plus width_margin) wide.
+// Step 3, in order: nothing hides the opening, nothing stands in it (a candidate's own leaf
+// does not count), no header below min_header_height, and a straight passage (PassageWidth) at
+// least min_width (the chair's width plus width_margin) wide.
 // Confidence: each edge's support (saturating at 20 points) times how far each count stays
 // below its limit.
 Validation ValidateCandidate(const DoorCandidate& candidate, const OpeningCounts& counts,

@@ -46,6 +46,9 @@ void AddLeafCandidates(const WallView& leaf, const WallView& wall, const Eigen::
     if (length > max_width || length < options.min_leaf_length) continue;
     if (std::abs(HingeGap(s, hinge_on_leaf)) > max_gap) continue;
     const int leaf_points = CountBandPoints(leaf, s, pad);
+    // From the hinge toward the leaf's free end (the segment's farther end from the hinge).
+    const float free_sign = 0.5f * (s.t_min + s.t_max) >= hinge_on_leaf ? 1.0f : -1.0f;
+    const Eigen::Vector2f leaf_direction = free_sign * leaf.line.direction();
     for (const int side : {+1, -1}) {
       const WallSegment* far = NearestOnSide(wall.segments, hinge_on_wall, side,
                                              static_cast<float>(options.min_segment_length));
@@ -65,7 +68,9 @@ void AddLeafCandidates(const WallView& leaf, const WallView& wall, const Eigen::
                       0,
                       0,
                       leaf_points + CountBandPoints(wall, *far, pad),
-                      leaf.line};
+                      leaf.line,
+                      leaf_direction,
+                      side > 0};
       if (side > 0) {
         c.t_left = hinge_edge;
         c.t_right = edge.t;

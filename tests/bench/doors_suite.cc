@@ -82,10 +82,10 @@ nav::Result<BenchReport> RunDoorsSuite(const BenchContext& ctx) {
       if (r.contact) ++collisions;
       detect_ms.insert(detect_ms.end(), r.detect_ms.begin(), r.detect_ms.end());
       if (trace) {
-        std::fprintf(stderr, "%s start (%.2f %.2f %.2f): %s%s, width %.3f, %.1f s\n",
+        std::fprintf(stderr, "%s start (%.2f %.2f %.2f): %s%s (%s), width %.3f, %.1f s\n",
                      c.door.c_str(), t.start.x(), t.start.y(), t.start.yaw(),
                      r.traversed ? "through" : "NOT through", r.contact ? " CONTACT" : "",
-                     r.perceived_width_m, r.time_s);
+                     r.outcome.c_str(), r.perceived_width_m, r.time_s);
       }
     }
   }

@@ -87,11 +87,18 @@ void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
     s.right = map_T_base * d.right.cast<double>();
     s.confidence = d.confidence;
     s.stamp = frame.stamp;
+    s.axis = Eigen::Rotation2Dd(map_T_base.yaw()) * d.axis.cast<double>();
+    s.passage_width = d.passage_width_m;
     const bool first = !estimate_.valid();
     if (!estimate_.Add(s)) continue;
     if (first) {
       axis_ = estimate_.AxisFrom(map_T_base.translation());
       status_.first_distance_m = d.centre.cast<double>().norm();
+    } else {
+      // Nearer sightings refine the way through too; its sense stays the first one's, so the
+      // chair keeps going the way it started even once it is past the opening.
+      const Eigen::Vector2d refined = estimate_.AxisFrom(map_T_base.translation());
+      axis_ = refined.dot(axis_) >= 0 ? refined : Eigen::Vector2d(-refined);
     }
     break;
   }
@@ -133,10 +140,10 @@ DoorMission::Step DoorMission::Tick(nav::Time now, const std::optional<nav::Pose
                              "Door found: " + Metres(estimate_.width()) + " wide, " +
                                  Metres(ahead) + " ahead (confidence " +
                                  std::to_string(estimate_.confidence()).substr(0, 4) + ")."});
-      if (estimate_.width() < chair_.width + kWidthMargin) {
+      if (estimate_.passage_width() < chair_.width + kWidthMargin) {
         Fail(step, now, "door_too_narrow",
-             "The door is " + Metres(estimate_.width()) + " wide: too narrow for this chair (" +
-                 Metres(chair_.width) + ").");
+             "The door leaves " + Metres(estimate_.passage_width()) +
+                 " to pass: too narrow for this chair (" + Metres(chair_.width) + ").");
         return step;
       }
       const std::vector<nav::Pose2> path = Path(*pose);
@@ -145,7 +152,8 @@ DoorMission::Step DoorMission::Tick(nav::Time now, const std::optional<nav::Pose
       status_.phase = "aligning";
       step.events.push_back(
           {now, navigator, "door_aligning", "Lining up with the door to go straight through."});
-    } else if (nav::ToSeconds(now - started_) > options_.search_s) {
+    } else if (nav::ToSeconds(now - started_) >
+               options_.search_s + options_.back_up_m / options_.back_up_speed) {
       step.twist = nav::Twist{};
       if (!too_narrow_.empty()) {
         Fail(step, now, "door_too_narrow", "The opening ahead is too narrow for this chair.");
@@ -202,7 +210,9 @@ void DoorMission::ClearEdgeNoise(nav::costmap::Costmap& map) const {
 }
 
 std::vector<nav::Pose2> DoorMission::Path(const nav::Pose2& start) const {
-  return nav::doors::DoorPath(start, estimate_.centre(), axis_, options_.path);
+  const Eigen::Vector2d along = estimate_.right() - estimate_.left();
+  return nav::doors::DoorPath(start, estimate_.centre(), axis_, options_.path,
+                              Eigen::Vector2d(-along.y(), along.x()));
 }
 
 }  // namespace autochair::server

@@ -24,15 +24,17 @@ namespace autochair::server {
 struct DoorMissionOptions {
   nav::doors::DoorOptions detector;
   nav::doors::DoorPathOptions path;
-  double search_s = 7.0;          // looking for a door this long before giving up, s
-  double detect_hz = 5.0;         // detections per second while looking and approaching, Hz
+  double search_s = 7.0;   // looking for a door this long, besides backing up, before giving up, s
+  double detect_hz = 5.0;  // detections per second while looking and approaching, Hz
   double max_range_m = 4.0;       // doors farther than this are not "ahead", m
   double max_bearing_rad = 0.9;   // ... nor ones this far off the chair's heading, rad
   double redetect_until_m = 1.2;  // re-detect until the chair is this near the opening's line, m
   // Too near to see the frame whole (at 1 m a 0.9 m door fills the camera's view): after
-  // look_s without a door the chair backs up slowly, at most back_up_m, and looks again.
+  // look_s without a door the chair backs up slowly, at most back_up_m, and looks again. The
+  // camera (70 degrees wide, 0.3 m ahead of the axle) sees the widest door (detector.max_width,
+  // 2 m) with wall beside both edges from about 2.2 m: from a 1 m start that is 1.2 m back.
   double look_s = 1.2;
-  double back_up_m = 0.7;
+  double back_up_m = 1.2;
   double back_up_speed = 0.15;  // m/s
   // Off by default: clearing the frame's edge noise gets the chair through doors it otherwise
   // stops at, but with a leaf beside the frame (the doors bench's D05) it let the chair touch
@@ -44,7 +46,8 @@ struct DoorMissionOptions {
   void VisitFields(V& v) {
     v.Section("detector", detector, "the door detector's thresholds");
     v.Section("path", path, "the straight runs through the door");
-    v.Field("search_s", search_s, "time spent looking for a door before giving up, s",
+    v.Field("search_s", search_s,
+            "time spent looking for a door, besides backing up, before giving up, s",
             nav::Range{0.5, 60});
     v.Field("detect_hz", detect_hz, "detections per second during a traversal, Hz",
             nav::Range{0.5, 30});

@@ -26,11 +26,36 @@ std::vector<Box> SceneBoxes(const DoorScene& s) {
     const bool both = s.leaf == DoorScene::Leaf::kBoth;
     const double leaf_width = both ? half : s.width;
     const double top = std::min(s.header_z, 2.0) - 0.01;
-    if (s.leaf == DoorScene::Leaf::kLeft || both) {
-      boxes.push_back(MakeBox(-half, -leaf_width, 0.01, -half + s.leaf_thickness, 0, top));
-    }
-    if (s.leaf == DoorScene::Leaf::kRight || both) {
-      boxes.push_back(MakeBox(half - s.leaf_thickness, -leaf_width, 0.01, half, 0, top));
+    const double sy = s.leaf_far_side ? 1.0 : -1.0;  // the side the leaves open into
+    if (s.leaf_open_deg == 90.0) {
+      const double y0 = s.leaf_far_side ? 0.0 : -leaf_width;
+      const double y1 = s.leaf_far_side ? leaf_width : 0.0;
+      if (s.leaf == DoorScene::Leaf::kLeft || both) {
+        boxes.push_back(MakeBox(-half, y0, 0.01, -half + s.leaf_thickness, y1, top));
+      }
+      if (s.leaf == DoorScene::Leaf::kRight || both) {
+        boxes.push_back(MakeBox(half - s.leaf_thickness, y0, 0.01, half, y1, top));
+      }
+    } else {
+      // The leaf's inner face runs from the hinge edge at open_deg from the wall; 1 cm boxes
+      // stand along it, their corners on the face, in rows filling the leaf's thickness.
+      const double a = s.leaf_open_deg * std::numbers::pi / 180.0;
+      const double step = 0.01, r = step / 2;
+      for (const int hinge : {-1, +1}) {
+        const bool built = hinge < 0 ? (s.leaf == DoorScene::Leaf::kLeft || both)
+                                     : (s.leaf == DoorScene::Leaf::kRight || both);
+        if (!built) continue;
+        // Along the leaf from the hinge (-hinge: toward the opening's middle), and the normal
+        // of its inner face pointing away from the opening.
+        const Eigen::Vector2d d(-hinge * std::cos(a), sy * std::sin(a));
+        const Eigen::Vector2d out(hinge * std::sin(a), sy * std::cos(a));
+        for (double u = r; u < leaf_width; u += step) {
+          for (double o = r * std::numbers::sqrt2; o < s.leaf_thickness; o += step) {
+            const Eigen::Vector2d c = Eigen::Vector2d(hinge * half, 0) + u * d + o * out;
+            boxes.push_back(MakeBox(c.x() - r, c.y() - r, 0.01, c.x() + r, c.y() + r, top));
+          }
+        }
+      }
     }
   }
   if (s.far_wall > 0) boxes.push_back(MakeBox(-l, s.far_wall, 0, l, s.far_wall + 0.1, h));
@@ -42,10 +67,13 @@ std::vector<Box> SceneBoxes(const DoorScene& s) {
 
 TrueDoor Truth(const DoorScene& s) {
   double left = -s.width / 2, right = s.width / 2;
-  if (s.leaf == DoorScene::Leaf::kLeft || s.leaf == DoorScene::Leaf::kBoth) {
+  // A square leaf of this scene stands inside the opening by its thickness; an angled one keeps
+  // its inner face on the hinge edge.
+  const bool inside = s.leaf_open_deg == 90.0;
+  if (inside && (s.leaf == DoorScene::Leaf::kLeft || s.leaf == DoorScene::Leaf::kBoth)) {
     left += s.leaf_thickness;
   }
-  if (s.leaf == DoorScene::Leaf::kRight || s.leaf == DoorScene::Leaf::kBoth) {
+  if (inside && (s.leaf == DoorScene::Leaf::kRight || s.leaf == DoorScene::Leaf::kBoth)) {
     right -= s.leaf_thickness;
   }
   return {Eigen::Vector2d(left, 0), Eigen::Vector2d(right, 0), right - left};

@@ -27,10 +27,14 @@ struct DoorScene {
   double wall_thickness = 0.12;
   double wall_height = 2.5;
   double header_z = 2.03;   // underside of the header over the opening
-  Leaf leaf = Leaf::kNone;  // leaves hinged at a jamb, open 90 degrees toward the chair
+  Leaf leaf = Leaf::kNone;  // leaves hinged at a jamb, open toward the chair
   double leaf_thickness = 0.04;
-  double far_wall = 2.5;    // the far room's wall at this y (0 = none)
-  std::vector<Box> extras;  // furniture, in this frame
+  // How far the leaves are open, degrees from closed: 90 stands square to the wall, less leans
+  // over the opening (built as a chain of 1 cm boxes, the test scene having no rotated ones).
+  double leaf_open_deg = 90.0;
+  bool leaf_far_side = false;  // true: the leaves open away from the chair (y > 0)
+  double far_wall = 2.5;       // the far room's wall at this y (0 = none)
+  std::vector<Box> extras;     // furniture, in this frame
 };
 
 // The clear opening in the scene's frame: an open leaf stands inside it by its thickness.

@@ -81,6 +81,51 @@ TEST(DoorDetectorTest, DoubleDoorway) {
 // The paper's range of starts: 1.0 to 3.2 m away, up to 30 degrees off the door's axis, and
 // its narrowest door. At 1.0 m the camera (0.7 m from the wall, 70 degrees wide) sees barely
 // 1 m of wall, so only the 0.81 m door has wall beside both edges there.
+// A 1.8 m hall entrance with no header at all: as wide as doorways come, with nothing over it.
+TEST(DoorDetectorTest, WideEntranceWithoutHeader) {
+  DoorScene scene;
+  scene.width = 1.80;
+  scene.header_z = scene.wall_height;  // no header box
+  for (const double distance : {2.3, 3.0}) {
+    for (const double angle : {-10.0, 0.0, 10.0}) {
+      const GeneratedCloud cloud = Generate(scene, View{distance, angle});
+      ExpectTrueDoor(Detect(cloud), cloud,
+                     "1.80 m entrance from " + std::to_string(distance) + " m at " +
+                         std::to_string(angle) + " degrees");
+    }
+  }
+}
+
+// A leaf open 45 degrees away from the chair leans over the far side of the opening: it is the
+// door, not something standing in it, and the straight way through runs along it, leaving
+// width * sin(45 degrees) to pass.
+TEST(DoorDetectorTest, LeafOpenFortyFiveDegreesLeansOverTheOpening) {
+  for (const DoorScene::Leaf leaf : {DoorScene::Leaf::kLeft, DoorScene::Leaf::kRight}) {
+    DoorScene scene;
+    scene.width = 1.20;
+    scene.leaf = leaf;
+    scene.leaf_open_deg = 45.0;
+    scene.leaf_far_side = true;
+    const double hinge = leaf == DoorScene::Leaf::kLeft ? -1.0 : 1.0;
+    // Along the leaf from its hinge, in the scene's frame.
+    const Eigen::Vector3d d_scene(-hinge * std::sqrt(0.5), std::sqrt(0.5), 0.0);
+    for (const double angle : {-15.0, 0.0, 15.0}) {
+      const GeneratedCloud cloud = Generate(scene, View{2.2, angle});
+      const std::string where = std::string(hinge < 0 ? "left" : "right") + " leaf from " +
+                                std::to_string(angle) + " degrees";
+      const Result<std::vector<Door>> result = Detect(cloud);
+      ExpectTrueDoor(result, cloud, where);
+      if (!result.ok()) continue;
+      const Door door = *PickDoor(*result, Eigen::Vector2f::Zero(), 0.0f);
+      const Eigen::Vector2f along_leaf =
+          (cloud.base_T_scene.linear() * d_scene).head<2>().cast<float>();
+      EXPECT_EQ(door.kind, DoorKind::kDoublePlane) << where;
+      EXPECT_GT(door.axis.dot(along_leaf), std::cos(3.0 * M_PI / 180.0)) << where;
+      EXPECT_NEAR(door.passage_width_m, 1.20 * std::sqrt(0.5), 0.04) << where;
+    }
+  }
+}
+
 TEST(DoorDetectorTest, ViewedFromOneToThreeMetresAndThirtyDegreesOff) {
   for (const double width : {0.81, 0.90}) {
     DoorScene scene;

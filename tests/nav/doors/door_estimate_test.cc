@@ -42,5 +42,31 @@ TEST(DoorEstimateTest, TheAxisPointsAwayFromTheChair) {
   EXPECT_NEAR(e.AxisFrom({0.45, 4.0}).y(), -1.0, 1e-9);
 }
 
+// Sightings along a leaning leaf carry a tilted axis: the estimate keeps it (whichever sense each
+// sighting gives it) and the narrower straight passage across it.
+TEST(DoorEstimateTest, KeepsTheSightingsAxisAndPassage) {
+  DoorEstimate e;
+  DoorSighting s = Seen(0.0, 1.2, 2.0);
+  s.axis = Eigen::Vector2d(std::sqrt(0.5), std::sqrt(0.5));
+  s.passage_width = 0.85;
+  e.Add(s);
+  s.axis = -s.axis;
+  s.passage_width = 0.83;
+  EXPECT_TRUE(e.Add(s));
+  const Eigen::Vector2d axis = e.AxisFrom({0.6, 0.0});
+  EXPECT_NEAR(axis.x(), std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(axis.y(), std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(e.AxisFrom({0.6, 4.0}).y(), -std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(e.passage_width(), 0.84, 1e-9);
+  EXPECT_NEAR(e.width(), 1.2, 1e-9);
+}
+
+TEST(DoorEstimateTest, WithoutAnAxisThePassageIsSquareAndAsWideAsTheDoor) {
+  DoorEstimate e;
+  e.Add(Seen(0.0, 0.9, 2.0));
+  EXPECT_NEAR(e.passage_width(), 0.9, 1e-9);
+  EXPECT_NEAR(e.AxisFrom({0.45, 0.0}).x(), 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace autochair::nav::doors

@@ -48,6 +48,40 @@ TEST(DoorPathTest, NearTheDoorAndBesideItStepsOntoTheLineFirst) {
   EXPECT_TRUE(reached_line);
 }
 
+// Replanned once the chair is in the frame or past it, off the line: straight on to the exit
+// from where it is, never back to the run's start (that would turn it round in the doorway).
+TEST(DoorPathTest, InTheFrameOrPastItItGoesStraightOnToTheExit) {
+  const DoorPathOptions o;
+  for (const Pose2& start : {Pose2(0.15, 0.3, M_PI / 2 - 0.1), Pose2(-0.2, -0.2, M_PI / 2 + 0.4),
+                             Pose2(0.3, 0.0, M_PI / 2)}) {
+    const auto path = DoorPath(start, kCentre, kAxis, o);
+    ASSERT_FALSE(path.empty());
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      EXPECT_GT(path[i].y(), path[i - 1].y() - 1e-9) << start;
+    }
+    EXPECT_NEAR(path.back().x(), 0.0, 1e-9);
+    EXPECT_NEAR(path.back().y(), o.exit_m, 1e-9);
+  }
+}
+
+// Along a leaf leaning over the opening the axis is tilted from the opening's normal: the runs
+// are lengthened so that they still start approach_m before the opening's line and end exit_m
+// beyond it.
+TEST(DoorPathTest, TiltedAxisRunsStillReachApproachAndExitDistances) {
+  const DoorPathOptions o;
+  const Eigen::Vector2d tilted(std::sqrt(0.5), std::sqrt(0.5));
+  const auto path = DoorPath(Pose2(-0.5, -3.0, M_PI / 2), kCentre, tilted, o, kAxis);
+  ASSERT_FALSE(path.empty());
+  EXPECT_NEAR(path.back().y(), o.exit_m, 1e-9);
+  EXPECT_NEAR(path.back().x(), o.exit_m, 1e-9);
+  EXPECT_NEAR(path.back().yaw(), M_PI / 4, 1e-9);
+  bool run_start = false;
+  for (const Pose2& p : path) {
+    run_start |= std::abs(p.y() + o.approach_m) < 1e-6 && std::abs(p.x() + o.approach_m) < 1e-6;
+  }
+  EXPECT_TRUE(run_start);
+}
+
 TEST(DoorPathTest, PosesAreDenseAndEndSquareToTheDoor) {
   const DoorPathOptions o;
   const auto path = DoorPath(Pose2(-1.0, -3.0, 0.0), kCentre, kAxis, o);
