@@ -10,6 +10,7 @@ add_library(nav_core STATIC
 )
 target_link_libraries(nav_core PUBLIC Eigen3::Eigen Threads::Threads)
 add_subdirectory(perception)
+add_subdirectory(slam)
 add_subdirectory(costmap)
 add_subdirectory(planning)
 add_subdirectory(doors)

@@ -14,6 +14,7 @@ endfunction()
 
 add_subdirectory(hw)
 add_subdirectory(nav/perception)
+add_subdirectory(nav/slam)
 add_subdirectory(nav/costmap)
 add_subdirectory(nav/planning)
 add_subdirectory(nav/doors)
@@ -86,10 +87,12 @@ add_library(bench_lib STATIC
   bench/plan_suite.cc
   bench/sim_suite.cc
   bench/server_suite.cc
+  bench/slam_suite.cc
 )
 target_link_libraries(bench_lib PUBLIC server_core nav_perception nav_perception_memory
                                         nav_perception_reference perception_sim_support
-                                        nav_planning maps planning_test_support)
+                                        nav_planning maps planning_test_support
+                                        slam_test_support)
 add_executable(autochair-bench bench/bench_main.cc)
 target_link_libraries(autochair-bench PRIVATE bench_lib)
 

@@ -38,7 +38,7 @@ nav::Result<double> BenchContext::GetNumber(const std::string& key, double fallb
 const std::vector<SuiteInfo>& AllSuites() {
   static const std::vector<SuiteInfo> suites = {RuntimeSuite(), SimSuite(), PerceptionSuite(),
                                                 PlanSuite(),    NavSuite(), DoorsSuite(),
-                                                ServerSuite()};
+                                                ServerSuite(),  SlamSuite()};
   return suites;
 }
 

@@ -66,5 +66,6 @@ SuiteInfo PlanSuite();
 SuiteInfo NavSuite();
 SuiteInfo DoorsSuite();
 SuiteInfo ServerSuite();
+SuiteInfo SlamSuite();
 
 }  // namespace autochair::bench
