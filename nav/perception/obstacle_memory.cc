@@ -232,6 +232,7 @@ struct ObstacleMemory::Impl {
   std::vector<std::uint64_t> hit_keys;
   std::vector<std::uint64_t> end_keys;
   std::vector<OcTreeKey> free_keys;
+  mutable std::vector<std::uint64_t> single_voxels;  // OccupiedCells2D's scratch
 };
 
 ObstacleMemory::ObstacleMemory(const ObstacleMemoryOptions& options)
@@ -315,29 +316,57 @@ Cells2D ObstacleMemory::OccupiedCells2D(float z_lo, float z_hi) const {
   const unsigned nx = m.hi_x - m.lo_x + 1;
   const unsigned ny = m.hi_y - m.lo_y + 1;
   std::vector<std::uint8_t> column(static_cast<std::size_t>(nx) * ny, 0);
-  const OcTreeKey min_key(static_cast<octomap::key_type>(m.lo_x),
-                          static_cast<octomap::key_type>(m.lo_y),
-                          static_cast<octomap::key_type>(zl));
-  const OcTreeKey max_key(static_cast<octomap::key_type>(m.hi_x),
-                          static_cast<octomap::key_type>(m.hi_y),
-                          static_cast<octomap::key_type>(zh));
-  const unsigned depth = m.tree.getTreeDepth();
-  for (auto it = m.tree.begin_leafs_bbx(min_key, max_key), end = m.tree.end_leafs_bbx(); it != end;
-       ++it) {
-    if (!m.tree.isNodeOccupied(*it)) continue;
-    // A pruned leaf covers size x size x size voxels from its index key.
-    const unsigned size = 1u << (depth - it.getDepth());
-    const OcTreeKey k0 = it.getIndexKey();
-    if (k0[2] + size - 1 < zl || k0[2] > zh) continue;
-    const unsigned x0 = std::max<unsigned>(k0[0], m.lo_x);
-    const unsigned x1 = std::min<unsigned>(k0[0] + size - 1, m.hi_x);
-    const unsigned y0 = std::max<unsigned>(k0[1], m.lo_y);
-    const unsigned y1 = std::min<unsigned>(k0[1] + size - 1, m.hi_y);
-    for (unsigned x = x0; x <= x1; ++x) {
-      for (unsigned y = y0; y <= y1; ++y) {
+  const auto mark = [&](unsigned x0, unsigned x1, unsigned y0, unsigned y1) {
+    for (unsigned x = std::max(x0, m.lo_x); x <= std::min(x1, m.hi_x); ++x) {
+      for (unsigned y = std::max(y0, m.lo_y); y <= std::min(y1, m.hi_y); ++y) {
         column[static_cast<std::size_t>(x - m.lo_x) * ny + (y - m.lo_y)] = 1;
       }
     }
+  };
+  // Neighbours are looked for in the whole band, not only in [z_lo, z_hi].
+  const OcTreeKey min_key(static_cast<octomap::key_type>(m.lo_x),
+                          static_cast<octomap::key_type>(m.lo_y),
+                          static_cast<octomap::key_type>(m.z_lo_key));
+  const OcTreeKey max_key(static_cast<octomap::key_type>(m.hi_x),
+                          static_cast<octomap::key_type>(m.hi_y),
+                          static_cast<octomap::key_type>(m.z_hi_key));
+  const unsigned depth = m.tree.getTreeDepth();
+  std::vector<std::uint64_t>& single = m.single_voxels;  // occupied voxels not pruned into more
+  single.clear();
+  for (auto it = m.tree.begin_leafs_bbx(min_key, max_key), end = m.tree.end_leafs_bbx(); it != end;
+       ++it) {
+    if (!m.tree.isNodeOccupied(*it)) continue;
+    // A pruned leaf covers size x size x size voxels from its index key: never isolated.
+    const unsigned size = 1u << (depth - it.getDepth());
+    const OcTreeKey k0 = it.getIndexKey();
+    if (size == 1 && m.options.drop_isolated_voxels) {
+      single.push_back(Pack(k0));
+      continue;
+    }
+    if (k0[2] + size - 1 < zl || k0[2] > zh) continue;
+    mark(k0[0], k0[0] + size - 1, k0[1], k0[1] + size - 1);
+  }
+  std::sort(single.begin(), single.end());
+  const auto occupied = [&](const OcTreeKey& k) {
+    if (std::binary_search(single.begin(), single.end(), Pack(k))) return true;
+    const internal::MemoryNode* node = m.tree.search(k);
+    return node != nullptr && m.tree.isNodeOccupied(node);
+  };
+  for (std::uint64_t packed : single) {
+    const OcTreeKey k = Unpack(packed);
+    if (k[2] < zl || k[2] > zh) continue;
+    bool supported = false;
+    for (int dz = -1; dz <= 1 && !supported; ++dz) {
+      for (int dy = -1; dy <= 1 && !supported; ++dy) {
+        for (int dx = -1; dx <= 1 && !supported; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          supported = occupied(OcTreeKey(static_cast<octomap::key_type>(k[0] + dx),
+                                         static_cast<octomap::key_type>(k[1] + dy),
+                                         static_cast<octomap::key_type>(k[2] + dz)));
+        }
+      }
+    }
+    if (supported) mark(k[0], k[0], k[1], k[1]);
   }
   for (unsigned ix = 0; ix < nx; ++ix) {
     for (unsigned iy = 0; iy < ny; ++iy) {

@@ -27,6 +27,11 @@ struct ObstacleMemoryOptions {
   double clamping_min = 0.12;     // lower probability bound (keeps re-occupying fast)
   double clamping_max = 0.9;      // upper probability bound (keeps clearing fast)
   double occupancy_threshold = 0.5;  // above this a voxel is occupied
+  // An occupied voxel none of whose 26 neighbours is occupied is a flying pixel (a depth mixed
+  // between an edge and what lies behind it, seen once, on a line of sight later rays end short
+  // of, so never cleared): it is not projected to the 2D cells. Real things span voxels: a
+  // chair leg in z, a table top in x and y.
+  bool drop_isolated_voxels = true;
 
   template <class V>
   void VisitFields(V& v) {
@@ -43,6 +48,8 @@ struct ObstacleMemoryOptions {
     v.Field("clamping_max", clamping_max, "upper occupancy probability bound", Range{0.51, 0.999});
     v.Field("occupancy_threshold", occupancy_threshold, "above this a voxel is occupied",
             Range{0.1, 0.9});
+    v.Field("drop_isolated_voxels", drop_isolated_voxels,
+            "occupied voxels without an occupied neighbour are not projected (flying pixels)");
   }
   Status Validate() const;
 };
@@ -107,7 +114,8 @@ class ObstacleMemory {
                      const Eigen::Vector3f& sensor_origin_base);
 
   // Cells of the window whose column holds an occupied voxel with its centre in [z_lo, z_hi] (m),
-  // for the costmap's voxel layer. Cell size = resolution.
+  // for the costmap's voxel layer (isolated voxels left out, see drop_isolated_voxels). Cell
+  // size = resolution.
   Cells2D OccupiedCells2D(float z_lo, float z_hi) const;
 
   // Frees every occupied voxel of the window and band whose column centre lies within `radius`

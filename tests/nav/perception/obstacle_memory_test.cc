@@ -185,8 +185,37 @@ TEST(ObstacleMemoryTest, ForgetColumnsFreesOnlyTheDisc) {
   EXPECT_EQ(ObstacleMemory().ForgetColumns({0.0f, 0.0f}, 1.0f), 0u);
 }
 
-TEST(ObstacleMemoryTest, OccupiedCells2DFiltersByHeight) {
+TEST(ObstacleMemoryTest, IsolatedVoxelsAreFlyingPixelsNotObstacles) {
   ObstacleMemory memory;
+  const Eigen::Vector3f origin(0.0f, 0.0f, 1.2f);
+  memory.Insert({{2.02f, 0.52f, 0.52f},  // alone: a flying pixel
+                 {1.02f, -0.48f, 0.32f},
+                 {1.02f, -0.48f, 0.37f},  // a thin leg, two voxels high
+                 {1.52f, 0.02f, 0.72f},
+                 {1.57f, 0.07f, 0.72f}},  // two voxels of a table edge
+                {}, origin, {0.0f, 0.0f});
+  ASSERT_TRUE(memory.IsOccupied({2.02f, 0.52f, 0.52f}));  // remembered, just not projected
+  const Cells2D cells = memory.OccupiedCells2D(0.02f, 1.5f);
+  EXPECT_FALSE(HasCellAt(cells, 2.02f, 0.52f));
+  EXPECT_TRUE(HasCellAt(cells, 1.02f, -0.48f));
+  EXPECT_TRUE(HasCellAt(cells, 1.52f, 0.02f));
+  EXPECT_TRUE(HasCellAt(cells, 1.57f, 0.07f));
+  EXPECT_EQ(cells.centres.size(), 3u);
+  // Only the leg's upper voxel in the band: still supported by the one below it.
+  EXPECT_TRUE(HasCellAt(memory.OccupiedCells2D(0.35f, 0.5f), 1.02f, -0.48f));
+
+  ObstacleMemoryOptions keep;
+  keep.drop_isolated_voxels = false;
+  ObstacleMemory all(keep);
+  all.Insert({{2.02f, 0.52f, 0.52f}}, {}, origin, {0.0f, 0.0f});
+  EXPECT_TRUE(HasCellAt(all.OccupiedCells2D(0.02f, 1.5f), 2.02f, 0.52f));
+}
+
+TEST(ObstacleMemoryTest, OccupiedCells2DFiltersByHeight) {
+  // Single voxels, each alone: projected only with drop_isolated_voxels off.
+  ObstacleMemoryOptions options;
+  options.drop_isolated_voxels = false;
+  ObstacleMemory memory(options);
   const Eigen::Vector3f origin(0.0f, 0.0f, 1.2f);
   std::vector<Eigen::Vector3f> hits = {
       {1.0f, 0.0f, 0.2f},    // low box
