@@ -17,6 +17,7 @@ add_library(nav_doors STATIC
   door_selection.cc
   door_validation.cc
   double_plane.cc
+  facing_leaves.cc
   single_plane.cc
   wall_clusters.cc
   wall_extraction.cc

@@ -18,10 +18,12 @@ struct DoorCandidate {
   int support_left = 0;  // points behind each edge estimate
   int support_right = 0;
   int points_used = 0;           // full-resolution points of the segments (and leaf) involved
-  std::optional<WallLine> leaf;  // double-plane: the leaf's plane, which may hide its hinge side
+  std::optional<WallLine> leaf;  // double-plane: the leaf's plane, which may hide its hinge side;
+                                 // facing leaves: the left leaf's plane
   // Double-plane: unit direction from the hinge along the leaf, toward its free end.
   std::optional<Eigen::Vector2f> leaf_direction;
-  bool hinge_left = false;  // double-plane: the hinge is the left edge (t_left)
+  bool hinge_left = false;             // double-plane: the hinge is the left edge (t_left)
+  std::optional<WallLine> other_leaf;  // facing leaves: the right leaf's plane
 
   float width() const { return t_right - t_left; }
 };

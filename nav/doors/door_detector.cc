@@ -11,6 +11,7 @@
 #include "nav/doors/door_selection.h"
 #include "nav/doors/door_validation.h"
 #include "nav/doors/double_plane.h"
+#include "nav/doors/facing_leaves.h"
 #include "nav/doors/single_plane.h"
 #include "nav/doors/wall_clusters.h"
 #include "nav/doors/wall_extraction.h"
@@ -135,6 +136,10 @@ Result<std::vector<Door>> DoorDetector::Detect(std::span<const Eigen::Vector3f> 
     std::vector<DoorCandidate> candidates = SinglePlaneCandidates(view, options_);
     for (const WallView& earlier : walls) {
       for (const DoorCandidate& c : DoublePlaneCandidates(view, earlier, options_)) {
+        candidates.push_back(c);
+      }
+      for (const DoorCandidate& c :
+           FacingLeavesCandidates(view, earlier, request.viewpoint, options_)) {
         candidates.push_back(c);
       }
     }

@@ -32,6 +32,18 @@ struct DoorOptions {
   double min_leaf_length = 0.30;         // a shorter segment is no leaf (shelf sides, posts), m
   double leaf_thickness = 0.04;          // a leaf seen from its outer face stands this far into the
                                          // opening (doors are 35-45 mm), m
+  // Facing leaves (both leaves of a double doorway open toward the chair, the wall hidden).
+  double facing_parallel_tolerance_deg = 25.0;  // the leaves' planes at most this far from
+                                                // parallel, and each from square to the line
+                                                // through the hinges: leaves open 90..115 deg
+  double facing_max_leaf_length = 1.30;  // a longer segment is wall, not a leaf: leaves are at most
+                                         // 1.2 m wide, plus a jamb's side face in line, m
+  double facing_min_overlap = 0.30;      // the leaves overlap along their direction by this, m
+  double facing_max_end_range = 4.0;     // both hinges nearer the viewpoint than this: the camera
+                                         // (4.5 m) cuts a corridor's walls off at about 4.5 m, so
+                                         // ends that far may be the range's, not hinges, m
+  double facing_clear_beyond_m = 0.50;   // no more of a leaf's plane this far past its hinge:
+                                         // a wall going on past a gap is a corridor's, m
   double edge_slab = 0.03;       // edge estimate: centroid of the outermost slab this wide, m
   double edge_window = 0.15;     // point density at an edge is measured over this length, m
   double edge_max_behind = 0.0;  // edge points lie at most this far behind the wall's face, m:
@@ -80,6 +92,16 @@ struct DoorOptions {
     v.Field("hinge_max_gap", hinge_max_gap, "leaf end to hinge line distance, m", Range{0.0, 1.0});
     v.Field("min_leaf_length", min_leaf_length, "shortest door leaf segment, m", Range{0.0, 2.0});
     v.Field("leaf_thickness", leaf_thickness, "door leaf thickness, m", Range{0.0, 0.2});
+    v.Field("facing_parallel_tolerance_deg", facing_parallel_tolerance_deg,
+            "facing leaves' largest angle from parallel, degrees", Range{0.5, 45});
+    v.Field("facing_max_leaf_length", facing_max_leaf_length, "longest facing leaf segment, m",
+            Range{0.1, 10.0});
+    v.Field("facing_min_overlap", facing_min_overlap, "facing leaves' least overlap, m",
+            Range{0.0, 2.0});
+    v.Field("facing_max_end_range", facing_max_end_range,
+            "facing leaves' hinges at most this far from the viewpoint, m", Range{0.5, 20.0});
+    v.Field("facing_clear_beyond_m", facing_clear_beyond_m,
+            "no more of a facing leaf's plane this far past its hinge, m", Range{0.0, 3.0});
     v.Field("edge_slab", edge_slab, "outermost slab used for an edge estimate, m", Range{0.0, 0.3});
     v.Field("edge_window", edge_window, "edge density window, m", Range{0.01, 1.0});
     v.Field("edge_max_behind", edge_max_behind, "edge points' largest distance behind the wall, m",
@@ -117,6 +139,9 @@ struct DoorOptions {
       return Status::Error("invalid_config",
                            "cluster_tolerance must be at least 1.5 voxel_leaf, or every "
                            "wall falls apart into voxels");
+    }
+    if (min_leaf_length > facing_max_leaf_length) {
+      return Status::Error("invalid_config", "min_leaf_length exceeds facing_max_leaf_length");
     }
     if (min_candidate_width >= max_width) {
       return Status::Error("invalid_config", "min_candidate_width must be below max_width");

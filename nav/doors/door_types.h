@@ -6,12 +6,21 @@
 
 namespace autochair::nav::doors {
 
-// How the opening was found: a gap in one wall (hall entrances, doors opening away), or a
-// hinged leaf protruding from the wall, whose plane meets the wall's at the hinge.
-enum class DoorKind { kSinglePlane, kDoublePlane };
+// How the opening was found: a gap in one wall (hall entrances, doors opening away), a
+// hinged leaf protruding from the wall, whose plane meets the wall's at the hinge, or the two
+// leaves of a double doorway facing each other, hiding the wall beside both edges.
+enum class DoorKind { kSinglePlane, kDoublePlane, kFacingLeaves };
 
 constexpr std::string_view DoorKindName(DoorKind kind) {
-  return kind == DoorKind::kSinglePlane ? "single_plane" : "double_plane";
+  switch (kind) {
+    case DoorKind::kSinglePlane:
+      return "single_plane";
+    case DoorKind::kDoublePlane:
+      return "double_plane";
+    case DoorKind::kFacingLeaves:
+      return "facing_leaves";
+  }
+  return "single_plane";
 }
 
 // A doorway found in a cloud, everything in the cloud's frame (z up), metres. Edges lie on the

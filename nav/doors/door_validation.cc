@@ -53,7 +53,8 @@ OpeningCounts CountOpening(const DoorCandidate& c, const std::vector<Eigen::Vect
       if (t <= t_lo || t >= t_hi || on_leaf(p)) continue;
       ++(p3.z() < band_hi ? counts.stray : counts.header);
     } else if (across > depth && across < view_across && p3.z() >= band_lo &&
-               !(c.leaf && std::abs(c.leaf->Across(p)) <= leaf_band)) {
+               !(c.leaf && std::abs(c.leaf->Across(p)) <= leaf_band) &&
+               !(c.other_leaf && std::abs(c.other_leaf->Across(p)) <= leaf_band)) {
       // Seen from the viewpoint, the left edge is on the left: inside the view triangle means
       // right of the ray to the left edge and left of the ray to the right edge.
       if (LeftOf(viewpoint, right, p, margin) && LeftOf(left, viewpoint, p, margin)) {

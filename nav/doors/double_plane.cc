@@ -70,7 +70,8 @@ void AddLeafCandidates(const WallView& leaf, const WallView& wall, const Eigen::
                       leaf_points + CountBandPoints(wall, *far, pad),
                       leaf.line,
                       leaf_direction,
-                      side > 0};
+                      side > 0,
+                      std::nullopt};
       if (side > 0) {
         c.t_left = hinge_edge;
         c.t_right = edge.t;

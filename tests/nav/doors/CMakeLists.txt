@@ -12,6 +12,7 @@ autochair_gtest(nav_doors_tests unit
   ${CMAKE_CURRENT_SOURCE_DIR}/door_selection_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_timing_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/door_validation_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/facing_leaves_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/wall_extraction_test.cc
 )
 target_link_libraries(nav_doors_tests PRIVATE nav_doors door_test_support)
