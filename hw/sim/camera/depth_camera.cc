@@ -9,7 +9,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
+#include "hw/sim/camera/cpu_features.h"
 #include "hw/sim/camera/depth_rows.h"
 #include "hw/sim/camera/frame_shader.h"
 #include "hw/sim/camera/pixel_random.h"
@@ -47,6 +51,53 @@ void FillHits(const RawHit& h, RawHit* hits, int n) {
 #endif
   for (; u < n; ++u) hits[u] = h;
 }
+
+// Where Render stores, for each pixel of a run of opaque hits, the depth as a double (row_t),
+// the label and true depth up to max_range and the sensed and returned depths up to depth_limit
+// (else kNothing and zeros); each pointer at the run's first pixel.
+struct RunOutput {
+  double* row_t;
+  HitClass* labels;
+  float* true_depth;
+  float* sensed;
+  float* returned;
+};
+static_assert(sizeof(HitClass) == 1 && static_cast<int>(HitClass::kNothing) == 0);
+#if defined(__x86_64__)
+// Four 64-bit lane masks as four 32-bit ones.
+[[gnu::target("avx2")]] inline __m128 NarrowMask(__m256d mask) {
+  return _mm256_castps256_ps128(
+      _mm256_permutevar8x32_ps(_mm256_castpd_ps(mask), _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7)));
+}
+
+// Render's per-run store loop for hits[0, n) of class `hit_class`, four pixels at a time: the
+// same comparisons and conversions (round to nearest), as masks. Returns where it stopped; the
+// caller's scalar loop does the rest.
+[[gnu::target("avx2")]] int StoreRunAvx2(const RawHit* hits, int n, HitClass hit_class,
+                                         double max_range, double depth_limit,
+                                         const RunOutput& out) {
+  const __m256d in_range_limit = _mm256_set1_pd(max_range);
+  const __m256d sensed_limit = _mm256_set1_pd(depth_limit);
+  const __m128i label = _mm_set1_epi8(static_cast<char>(hit_class));
+  int p = 0;
+  for (; p + 4 <= n; p += 4) {
+    const __m256d t = _mm256_set_pd(hits[p + 3].t, hits[p + 2].t, hits[p + 1].t, hits[p].t);
+    _mm256_storeu_pd(out.row_t + p, t);
+    const __m128 tf = _mm256_cvtpd_ps(t);
+    const __m128 in_range = NarrowMask(_mm256_cmp_pd(t, in_range_limit, _CMP_LE_OQ));
+    const __m128 sensed = _mm_and_ps(NarrowMask(_mm256_cmp_pd(t, sensed_limit, _CMP_LE_OQ)), tf);
+    _mm_storeu_ps(out.true_depth + p, _mm_and_ps(in_range, tf));
+    _mm_storeu_ps(out.sensed + p, sensed);
+    _mm_storeu_ps(out.returned + p, sensed);
+    // The four lane masks as four bytes (0 or 0xff), then the label where set (kNothing is 0).
+    const __m128i m = _mm_castps_si128(in_range);
+    const __m128i bytes = _mm_and_si128(_mm_packs_epi16(_mm_packs_epi32(m, m), m), label);
+    const int labels4 = _mm_cvtsi128_si32(bytes);
+    std::memcpy(out.labels + p, &labels4, 4);
+  }
+  return p;
+}
+#endif
 
 HitClass ClassOf(const RawHit& h) {
   if (h.primitive != nullptr) return h.primitive->hit_class;
@@ -88,15 +139,6 @@ bool InAnyHoleBounds(const std::vector<PreparedHole>& holes, double x, double y)
   return false;
 }
 
-// Does some pixel of hits[u0, u1] have its best hit beyond z_near (so a candidate whose
-// bounding box starts at z_near may still be nearer there)?
-bool AnyFartherThan(double z_near, const RawHit* hits, int u0, int u1) {
-  for (int u = u0; u <= u1; ++u) {
-    if (z_near < hits[u].t) return true;
-  }
-  return false;
-}
-
 // One frame's ray caster: the floor analytically, the primitives from the view bins.
 class FrameCaster {
  public:
@@ -131,10 +173,7 @@ class FrameCaster {
     double t = 0;
     int face = 0;
     if (c.z_near < best->t && IntersectCandidate(c, ray, t_min, best->t, &t, &face)) {
-      best->t = t;
-      best->primitive = c.primitive;
-      best->face = face;
-      best->valid = true;
+      best->SetPrimitive(t, c.primitive, face);
     }
   }
 
@@ -150,10 +189,7 @@ class FrameCaster {
       double t = 0;
       int face = 0;
       if (IntersectCandidate(c, ray, t_min, best.t, &t, &face)) {
-        best.t = t;
-        best.primitive = c.primitive;
-        best.face = face;
-        best.valid = true;
+        best.SetPrimitive(t, c.primitive, face);
       }
     }
     return best;
@@ -231,9 +267,13 @@ class FrameCaster {
       int u0 = 0;
       int u1 = -1;
       if (!bins_.RowSpan(index, v, &u0, &u1)) continue;
-      // Every test of this candidate starts with "z_near < best": where no pixel of the span
-      // passes it (a solid hidden behind nearer ones on this row), none of them can change.
-      if (!AnyFartherThan(bins_.candidate(index).z_near, hits, u0, u1)) continue;
+      // Every test of this candidate starts with "z_near < best": the pixels at either end of
+      // the span that fail it (hidden behind nearer solids on this row) cannot change, so the
+      // span shrinks to the pixels between; with none left the candidate is skipped.
+      const double z_near = bins_.candidate(index).z_near;
+      while (u0 <= u1 && !(z_near < hits[u0].t)) ++u0;
+      if (u0 > u1) continue;
+      while (!(z_near < hits[u1].t)) --u1;
       // Inside a face's run the slab test's answer is known, so only its depth is computed;
       // the pixels around the runs (the box's edges) take the full test.
       ViewBins::FaceRun runs[3];
@@ -241,7 +281,7 @@ class FrameCaster {
       int u = u0;
       for (int r = 0; r < n_runs; ++r) {
         const int run_end = std::min(runs[r].u1, u1);
-        for (const int run_start = std::max(runs[r].u0, u); u < run_start; ++u) {
+        for (const int run_start = std::min(std::max(runs[r].u0, u), u1 + 1); u < run_start; ++u) {
           Test(index, rays[u], 0.0, &hits[u]);
         }
         TestFace(index, runs[r], rays, hits, u, run_end);
@@ -257,23 +297,29 @@ class FrameCaster {
   void TestFace(std::uint32_t index, const ViewBins::FaceRun& run, const PixelRay* rays,
                 RawHit* hits, int u0, int u1) const {
     const ViewCandidate& c = bins_.candidate(index);
-    const bool rotated = c.kind == ViewCandidate::Kind::kRotatedBox && run.axis < 2;
-    for (int u = u0; u <= u1; ++u) {
-      const PixelRay& ray = rays[u];
-      double inv = ray.inv[run.axis];
-      if (rotated) {
-        inv = run.axis == 0 ? 1.0 / (c.cos_yaw * ray.d.x() + c.sin_yaw * ray.d.y())
-                            : 1.0 / (-c.sin_yaw * ray.d.x() + c.cos_yaw * ray.d.y());
+    // Locals: the stores into hits[] may alias the candidate and the run as far as the compiler
+    // knows, which would reload them for every pixel.
+    const double z_near = c.z_near;
+    const Primitive* const primitive = c.primitive;
+    const std::int32_t face = run.face;
+    const double bound = run.bound;
+    auto narrow = [&](RawHit& best, double t) {
+      const double best_t = best.t;
+      if (z_near < best_t && t < best_t) best.SetPrimitive(t, primitive, face);
+    };
+    if (c.kind == ViewCandidate::Kind::kRotatedBox && run.axis < 2) {
+      const double cos_yaw = c.cos_yaw;
+      const double sin_yaw = c.sin_yaw;
+      for (int u = u0; u <= u1; ++u) {
+        const Eigen::Vector3d& d = rays[u].d;
+        const double inv = run.axis == 0 ? 1.0 / (cos_yaw * d.x() + sin_yaw * d.y())
+                                         : 1.0 / (-sin_yaw * d.x() + cos_yaw * d.y());
+        narrow(hits[u], bound * inv);
       }
-      const double t = run.bound * inv;
-      RawHit& best = hits[u];
-      if (c.z_near < best.t && t < best.t) {
-        best.t = t;
-        best.primitive = c.primitive;
-        best.face = run.face;
-        best.valid = true;
-      }
+      return;
     }
+    const int axis = run.axis;
+    for (int u = u0; u <= u1; ++u) narrow(hits[u], bound * rays[u].inv[axis]);
   }
 
  private:
@@ -389,6 +435,11 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
   std::vector<PixelRay> row_rays(static_cast<std::size_t>(width));
   std::vector<RawHit> row_hits(static_cast<std::size_t>(width));
   std::vector<float> row_rgb(rgb ? 3 * static_cast<std::size_t>(width) : 0);
+  // The row's hit depths and ray directions again as structure of arrays, for the shader's wide
+  // loads (per pixel they hold row_hits[u].t and row_rays[u].d).
+  std::vector<double> row_t(static_cast<std::size_t>(width));
+  std::vector<double> row_d(3 * static_cast<std::size_t>(width));
+  double* const row_d_out[3] = {row_d.data(), row_d.data() + width, row_d.data() + 2 * width};
   std::vector<std::uint32_t> active;
   // Per column, x' times the camera's x axis in the world: a pixel's ray is its row's ray plus
   // this (the products of row + x' axis_x, computed once per frame instead of once per row).
@@ -455,7 +506,7 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
     const Eigen::Vector3d row = R.col(2) + ray_y_[v] * R.col(1);
     float* s_row = depth_rows.StartSensed(v);
     float* r_row = depth_rows.StartReturned(v);
-    MakeRowRays(row, column, width, row_rays.data(), level_rows);
+    MakeRowRays(row, column, width, row_rays.data(), level_rows, row_d_out);
     if (raster) {
       active.clear();
       for (std::uint32_t c = 0; c < bins.size(); ++c) {
@@ -503,8 +554,16 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
       }
       // Every pixel belongs to one run, so storing the untouched values (kNothing, 0) where
       // the hit is out of range is what leaving them would give, without a branch.
-      for (int p = u; p < end; ++p) {
+      int p = u;
+#if defined(__x86_64__)
+      if (UseAvx2()) {
+        const RunOutput run_out{row_t.data() + u, labels + u, true_depth + u, s_row + u, r_row + u};
+        p += StoreRunAvx2(&row_hits[u], end - u, hit_class, k.max_range, depth_limit, run_out);
+      }
+#endif
+      for (; p < end; ++p) {
         const double t = row_hits[p].t;
+        row_t[p] = t;
         const auto tf = static_cast<float>(t);
         const bool in_range = t <= k.max_range;
         labels[p] = in_range ? hit_class : HitClass::kNothing;
@@ -524,7 +583,12 @@ SimCameraFrame DepthCamera::Render(const nav::Pose2& world_T_base,
           r_row[p] = static_cast<float>(r.returned ? z + r.extra_range_m / norm : 0.0);
         }
       }
-      if (rgb) shader.ShadeRun(&row_hits[u], &row_rays[u], end - u, o, &row_rgb[3 * u]);
+      if (rgb) {
+        FrameShader::RunColumns columns;
+        columns.t = row_t.data() + u;
+        for (int axis = 0; axis < 3; ++axis) columns.d[axis] = row_d_out[axis] + u;
+        shader.ShadeRun(&row_hits[u], &row_rays[u], end - u, o, &row_rgb[3 * u], &columns);
+      }
       u = end;
     }
     if (rgb) StoreRgbRow(row_rgb.data(), width, out.frame.rgb.data() + 3 * row_start);

@@ -98,6 +98,115 @@ namespace {
   return u;
 }
 
+// GCC 12 warns falsely inside its AVX-512 headers (its bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Mix64 of eight lanes, with AVX-512's 64-bit multiply.
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] inline __m512i Mix64x8(__m512i z) {
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 30)),
+                         _mm512_set1_epi64(static_cast<long long>(0xbf58476d1ce4e5b9ULL)));
+  z = _mm512_mullo_epi64(_mm512_xor_si512(z, _mm512_srli_epi64(z, 27)),
+                         _mm512_set1_epi64(static_cast<long long>(0x94d049bb133111ebULL)));
+  return _mm512_xor_si512(z, _mm512_srli_epi64(z, 31));
+}
+
+// NoiseDrawsAvx2 sixteen pixels at a time (eight 64-bit draws): the same integer steps and the
+// same double products and sums, so the same bits (AVX-512 brings FMA, which the compiler would
+// fuse the interpolation into: contraction is off here). Returns where it stopped.
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl"), gnu::optimize("fp-contract=off")]] int
+NoiseDrawsAvx512(std::uint64_t key, std::uint64_t spread, const float* table, double* draw, int u,
+                 int width) {
+  const __m512i k = _mm512_set1_epi64(static_cast<long long>(key));
+  constexpr std::uint64_t kStep = PixelRandom::kPixelSpreadStep;
+  auto lane = [](std::uint64_t x) { return static_cast<long long>(x); };
+  __m512i s = _mm512_setr_epi64(lane(spread), lane(spread + kStep), lane(spread + 2 * kStep),
+                                lane(spread + 3 * kStep), lane(spread + 4 * kStep),
+                                lane(spread + 5 * kStep), lane(spread + 6 * kStep),
+                                lane(spread + 7 * kStep));
+  const __m512i advance = _mm512_set1_epi64(lane(8 * kStep));
+  const __m512i fraction_mask = _mm512_set1_epi32(0xfffff);
+  const __m512d to_unit = _mm512_set1_pd(1.0 / 1048576.0);
+  for (; u + 16 <= width; u += 16, s = _mm512_add_epi64(s, advance)) {
+    const __m512i bits = Mix64x8(_mm512_xor_si512(k, s));  // 16 x 32 bits in pixel order
+    const __m512i bin = _mm512_srli_epi32(bits, 32 - kNormalTableBits);
+    const __m512i frac = _mm512_and_si512(bits, fraction_mask);
+    for (int half = 0; half < 2; ++half) {
+      const __m256i bins =
+          half == 0 ? _mm512_castsi512_si256(bin) : _mm512_extracti64x4_epi64(bin, 1);
+      // Each bin's two entries as one 8-byte element: the lower entry in its low half.
+      const __m512i pairs =
+          _mm512_i32gather_epi64(bins, reinterpret_cast<const long long*>(table), 4);
+      const __m512d l = _mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(pairs)));
+      const __m512d h =
+          _mm512_cvtps_pd(_mm256_castsi256_ps(_mm512_cvtepi64_epi32(_mm512_srli_epi64(pairs, 32))));
+      const __m512d f =
+          _mm512_mul_pd(_mm512_cvtepi32_pd(half == 0 ? _mm512_castsi512_si256(frac)
+                                                     : _mm512_extracti64x4_epi64(frac, 1)),
+                        to_unit);
+      _mm512_storeu_pd(draw + u + 8 * half,
+                       _mm512_add_pd(l, _mm512_mul_pd(f, _mm512_sub_pd(h, l))));
+    }
+  }
+  return u;
+}
+
+// |n - c| where n > 0, else +0.
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] inline __m512 JumpPart(__m512 n, __m512 c) {
+  return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(n, _mm512_setzero_ps(), _CMP_GT_OQ),
+                             _mm512_abs_ps(_mm512_sub_ps(n, c)));
+}
+
+// EdgeJumps' SSE2 loop sixteen pixels at a time (masks in place of the and-masks: a cleared
+// lane is +0 either way); returns where it stopped.
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl")]] int EdgeJumpsAvx512(
+    const float* __restrict row, const float* __restrict up, const float* __restrict down,
+    float* __restrict jump, int width) {
+  int u = 0;
+  for (; u + 16 <= width; u += 16) {
+    const __m512 c = _mm512_loadu_ps(row + u);
+    const __m512 horizontal = _mm512_max_ps(JumpPart(_mm512_loadu_ps(row + u - 1), c),
+                                            JumpPart(_mm512_loadu_ps(row + u + 1), c));
+    const __m512 vertical =
+        _mm512_max_ps(JumpPart(_mm512_loadu_ps(up + u), c), JumpPart(_mm512_loadu_ps(down + u), c));
+    _mm512_storeu_ps(jump + u, _mm512_max_ps(horizontal, vertical));
+  }
+  return u;
+}
+
+// EncodeAvx2 sixteen pixels at a time (contraction off: AVX-512 brings FMA); returns where it
+// stopped.
+[[gnu::target("avx512f,avx512dq,avx512bw,avx512vl"), gnu::optimize("fp-contract=off")]] int
+EncodeAvx512(const double* z, const double* draw, const float* r_row, double min_range,
+             double max_range, std::uint16_t* depth_row, int width) {
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d lo = _mm512_set1_pd(min_range), hi = _mm512_set1_pd(max_range);
+  const __m512d offset = _mm512_set1_pd(0.4), c0 = _mm512_set1_pd(0.0012),
+                c2 = _mm512_set1_pd(0.0019);
+  const __m512d mm = _mm512_set1_pd(1000.0), half = _mm512_set1_pd(0.5);
+  int u = 0;
+  for (; u + 16 <= width; u += 16) {
+    __m256i mm8[2];
+    for (int q = 0; q < 2; ++q) {
+      const int i = u + 8 * q;
+      const __m512d zu = _mm512_loadu_pd(z + i);
+      const __m512d e = _mm512_sub_pd(zu, offset);
+      const __m512d sigma = _mm512_add_pd(c0, _mm512_mul_pd(_mm512_mul_pd(c2, e), e));
+      const __m512d noisy = _mm512_add_pd(zu, _mm512_mul_pd(sigma, _mm512_loadu_pd(draw + i)));
+      const __m512d r = _mm512_cvtps_pd(_mm256_loadu_ps(r_row + i));
+      const __mmask8 ok = _mm512_cmp_pd_mask(r, zero, _CMP_GT_OQ) &
+                          _mm512_cmp_pd_mask(noisy, lo, _CMP_GE_OQ) &
+                          _mm512_cmp_pd_mask(noisy, hi, _CMP_LE_OQ);
+      mm8[q] = _mm512_cvttpd_epi32(
+          _mm512_add_pd(_mm512_mul_pd(_mm512_maskz_mov_pd(ok, noisy), mm), half));
+    }
+    // Signed saturation to 16 bits, as the SSE2 pack does.
+    const __m512i both = _mm512_inserti64x4(_mm512_castsi256_si512(mm8[0]), mm8[1], 1);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(depth_row + u), _mm512_cvtsepi32_epi16(both));
+  }
+  return u;
+}
+#pragma GCC diagnostic pop
+
 // The encoding loop's SSE2 arithmetic eight pixels at a time (max_range below 32 m); returns
 // where it stopped.
 [[gnu::target("avx2")]] int EncodeAvx2(const double* z, const double* draw, const float* r_row,
@@ -137,7 +246,8 @@ void EdgeJumps(const float* __restrict row, const float* __restrict up,
                const float* __restrict down, float* __restrict jump, int width) {
   int u = 0;
 #if defined(__x86_64__)
-  if (UseAvx2()) u = EdgeJumpsAvx2(row, up, down, jump, width);
+  if (UseAvx512()) u = EdgeJumpsAvx512(row, up, down, jump, width);
+  if (UseAvx2()) u += EdgeJumpsAvx2(row + u, up + u, down + u, jump + u, width - u);
 #endif
 #if defined(__SSE2__)
   // Four at a time by hand (the compiler does not): a mask in place of the multiply by 0 or 1
@@ -264,9 +374,18 @@ void DepthRows::Finish(int v) {
                                                static_cast<std::uint32_t>(PixelStream::kNoise));
 #if defined(__x86_64__)
     if (UseAvx2()) {
-      const int start = u;
+      // The widest loop first, the next one on what it leaves; the counter follows the pixels.
+      auto advance = [&](int from) {
+        spread += static_cast<std::uint64_t>((u - from) / 2) * PixelRandom::kPixelSpreadStep;
+      };
+      int start = u;
+      if (UseAvx512()) {
+        u = NoiseDrawsAvx512(rng_.key(), spread, normal_table, draw, u, width);
+        advance(start);
+        start = u;
+      }
       u = NoiseDrawsAvx2(rng_.key(), spread, normal_table, draw, u, width);
-      spread += static_cast<std::uint64_t>((u - start) / 2) * PixelRandom::kPixelSpreadStep;
+      advance(start);
     }
 #endif
     for (; u + 2 <= width; u += 2, spread += PixelRandom::kPixelSpreadStep) {
@@ -288,7 +407,10 @@ void DepthRows::Finish(int v) {
   // max_range is below 32 m.
   if (max_range < 32.0) {
 #if defined(__x86_64__)
-    if (UseAvx2()) u = EncodeAvx2(z, draw, r_row, min_range, max_range, depth_row, width);
+    if (UseAvx512()) u = EncodeAvx512(z, draw, r_row, min_range, max_range, depth_row, width);
+    if (UseAvx2()) {
+      u += EncodeAvx2(z + u, draw + u, r_row + u, min_range, max_range, depth_row + u, width - u);
+    }
 #endif
     const __m128d zero = _mm_setzero_pd();
     const __m128d lo = _mm_set1_pd(min_range), hi = _mm_set1_pd(max_range);

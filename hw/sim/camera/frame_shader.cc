@@ -179,14 +179,24 @@ struct PaintFace {
 }
 
 // The paint cells (fine, 4 cm) of pixels i..i+3: the SSE2 cells2's arithmetic four wide.
+// With `columns` the values are loaded four at once from them, else gathered from hits and rays.
 [[gnu::target("avx2")]] inline void PaintCells4(const PaintFace& f, const RawHit* hits,
-                                                const PixelRay* rays, const __m256d o[3], int i,
-                                                __m128i* a, __m128i* b) {
-  const __m256d t = _mm256_set_pd(hits[i + 3].t, hits[i + 2].t, hits[i + 1].t, hits[i].t);
-  const PixelRay* r = rays + i;
-  const __m256d dx = _mm256_set_pd(r[3].d.x(), r[2].d.x(), r[1].d.x(), r[0].d.x());
-  const __m256d dy = _mm256_set_pd(r[3].d.y(), r[2].d.y(), r[1].d.y(), r[0].d.y());
-  const __m256d dz = _mm256_set_pd(r[3].d.z(), r[2].d.z(), r[1].d.z(), r[0].d.z());
+                                                const PixelRay* rays,
+                                                const FrameShader::RunColumns* columns,
+                                                const __m256d o[3], int i, __m128i* a, __m128i* b) {
+  __m256d t, dx, dy, dz;
+  if (columns != nullptr) {
+    t = _mm256_loadu_pd(columns->t + i);
+    dx = _mm256_loadu_pd(columns->d[0] + i);
+    dy = _mm256_loadu_pd(columns->d[1] + i);
+    dz = _mm256_loadu_pd(columns->d[2] + i);
+  } else {
+    t = _mm256_set_pd(hits[i + 3].t, hits[i + 2].t, hits[i + 1].t, hits[i].t);
+    const PixelRay* r = rays + i;
+    dx = _mm256_set_pd(r[3].d.x(), r[2].d.x(), r[1].d.x(), r[0].d.x());
+    dy = _mm256_set_pd(r[3].d.y(), r[2].d.y(), r[1].d.y(), r[0].d.y());
+    dz = _mm256_set_pd(r[3].d.z(), r[2].d.z(), r[1].d.z(), r[0].d.z());
+  }
   const __m256d x = _mm256_add_pd(o[0], _mm256_mul_pd(t, dx));
   const __m256d y = _mm256_add_pd(o[1], _mm256_mul_pd(t, dy));
   const __m256d z = _mm256_add_pd(o[2], _mm256_mul_pd(t, dz));
@@ -203,11 +213,12 @@ struct PaintFace {
   *b = FloorToInt4(_mm256_mul_pd(v, scale));
 }
 
-// The paint loop of ShadeFaceRun eight pixels at a time: the same values in the same order,
-// so the same bits. Returns how many of the n pixels it shaded (a multiple of 8).
+// The paint loop of ShadeFaceRun eight pixels at a time from pixel `start`: the same values in
+// the same order, so the same bits. Returns where it stopped (start plus a multiple of 8).
 [[gnu::target("avx2")]] int ShadePaintAvx2(const PaintFace& f, const RawHit* hits,
-                                           const PixelRay* rays, int n, const Eigen::Vector3d& o,
-                                           float* rgb) {
+                                           const PixelRay* rays,
+                                           const FrameShader::RunColumns* columns, int start, int n,
+                                           const Eigen::Vector3d& o, float* rgb) {
   const __m256d origin[3] = {_mm256_set1_pd(o.x()), _mm256_set1_pd(o.y()), _mm256_set1_pd(o.z())};
   const __m256i fine_key = _mm256_set1_epi32(static_cast<int>(f.fine_key));
   const __m256i coarse_key = _mm256_set1_epi32(static_cast<int>(f.coarse_key));
@@ -222,11 +233,11 @@ struct PaintFace {
   const __m256i spread0 = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2);
   const __m256i spread1 = _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5);
   const __m256i spread2 = _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7);
-  int i = 0;
+  int i = start;
   for (; i + 8 <= n; i += 8) {
     __m128i a0, b0, a1, b1;
-    PaintCells4(f, hits, rays, origin, i, &a0, &b0);
-    PaintCells4(f, hits, rays, origin, i + 4, &a1, &b1);
+    PaintCells4(f, hits, rays, columns, origin, i, &a0, &b0);
+    PaintCells4(f, hits, rays, columns, origin, i + 4, &a1, &b1);
     const __m256i a = _mm256_set_m128i(a1, a0);
     const __m256i bb = _mm256_set_m128i(b1, b0);
     const __m256i ca = _mm256_srai_epi32(a, 3);
@@ -253,13 +264,137 @@ struct PaintFace {
   }
   return i;
 }
+
+// The AVX-512 loop below. AVX-512 brings FMA, into which the compiler would fuse the products
+// and sums: contraction is off for these functions, so they round as the SSE2 loops do.
+#pragma GCC push_options
+// GCC 12 warns falsely inside its AVX-512 headers (its bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC optimize("fp-contract=off")
+#define AUTOCHAIR_AVX512 gnu::target("avx512f,avx512dq,avx512bw,avx512vl")
+
+// FloorToInt2 for eight values.
+[[AUTOCHAIR_AVX512]] inline __m256i FloorToInt8(__m512d x) {
+  constexpr double kShift = 1048576.0;
+  x = _mm512_min_pd(x, _mm512_set1_pd(kShift - 1));
+  x = _mm512_max_pd(x, _mm512_set1_pd(-kShift));
+  return _mm256_sub_epi32(_mm512_cvttpd_epi32(_mm512_add_pd(x, _mm512_set1_pd(kShift))),
+                          _mm256_set1_epi32(static_cast<int>(kShift)));
+}
+
+// CellValue4 for sixteen lanes.
+[[AUTOCHAIR_AVX512]] inline __m512 CellValue16(__m512i key, __m512i ix, __m512i iy) {
+  __m512i h = _mm512_xor_si512(
+      _mm512_xor_si512(key, _mm512_mullo_epi32(ix, _mm512_set1_epi32(0x9e3779b1U))),
+      _mm512_mullo_epi32(iy, _mm512_set1_epi32(0x85ebca77U)));
+  h = _mm512_xor_si512(h, _mm512_srli_epi32(h, 16));
+  h = _mm512_mullo_epi32(h, _mm512_set1_epi32(0x7feb352dU));
+  h = _mm512_xor_si512(h, _mm512_srli_epi32(h, 15));
+  h = _mm512_mullo_epi32(h, _mm512_set1_epi32(static_cast<int>(0x846ca68bU)));
+  h = _mm512_xor_si512(h, _mm512_srli_epi32(h, 16));
+  return _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srli_epi32(h, 8)),
+                       _mm512_set1_ps(1.0f / 16777216.0f));
+}
+
+// PaintCells4 for pixels i..i+7, from the columns; the lanes outside `lanes` get the cells of
+// t = 0 (and are not to be stored).
+[[AUTOCHAIR_AVX512]] inline void PaintCells8(const PaintFace& f,
+                                             const FrameShader::RunColumns& columns,
+                                             const __m512d o[3], int i, __mmask8 lanes, __m256i* a,
+                                             __m256i* b) {
+  const __m512d t = _mm512_maskz_loadu_pd(lanes, columns.t + i);
+  const __m512d x =
+      _mm512_add_pd(o[0], _mm512_mul_pd(t, _mm512_maskz_loadu_pd(lanes, columns.d[0] + i)));
+  const __m512d y =
+      _mm512_add_pd(o[1], _mm512_mul_pd(t, _mm512_maskz_loadu_pd(lanes, columns.d[1] + i)));
+  const __m512d z =
+      _mm512_add_pd(o[2], _mm512_mul_pd(t, _mm512_maskz_loadu_pd(lanes, columns.d[2] + i)));
+  const __m512d u = _mm512_add_pd(
+      _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(f.ux), x), _mm512_mul_pd(_mm512_set1_pd(f.uy), y)),
+      _mm512_set1_pd(f.u0));
+  const __m512d v =
+      _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(f.vx), x),
+                                                _mm512_mul_pd(_mm512_set1_pd(f.vy), y)),
+                                  _mm512_mul_pd(_mm512_set1_pd(f.vz), z)),
+                    _mm512_set1_pd(f.v0));
+  const __m512d scale = _mm512_set1_pd(25.0);  // kCellScale<kPaint>
+  *a = FloorToInt8(_mm512_mul_pd(u, scale));
+  *b = FloorToInt8(_mm512_mul_pd(v, scale));
+}
+
+// ShadePaintAvx2's loop sixteen pixels at a time, from the columns, the last up to fifteen with
+// masked loads and stores: the same values in the same order, so the same bits. Shades all n.
+[[AUTOCHAIR_AVX512]] int ShadePaintAvx512(const PaintFace& f,
+                                          const FrameShader::RunColumns& columns, int n,
+                                          const Eigen::Vector3d& o, float* rgb) {
+  const __m512d origin[3] = {_mm512_set1_pd(o.x()), _mm512_set1_pd(o.y()), _mm512_set1_pd(o.z())};
+  const __m512i fine_key = _mm512_set1_epi32(static_cast<int>(f.fine_key));
+  const __m512i coarse_key = _mm512_set1_epi32(static_cast<int>(f.coarse_key));
+  const __m512i last = _mm512_set1_epi32(15);
+  __m512i memo_a = _mm512_setzero_si512(), memo_b = _mm512_setzero_si512();
+  __m512 memo_value = _mm512_setzero_ps();
+  bool have_memo = false;
+  // Output float k of the 48 is channel k % 3 of pixel k / 3.
+  const float r = f.lit[0], g = f.lit[1], b = f.lit[2];
+  const __m512 lit0 = _mm512_setr_ps(r, g, b, r, g, b, r, g, b, r, g, b, r, g, b, r);
+  const __m512 lit1 = _mm512_setr_ps(g, b, r, g, b, r, g, b, r, g, b, r, g, b, r, g);
+  const __m512 lit2 = _mm512_setr_ps(b, r, g, b, r, g, b, r, g, b, r, g, b, r, g, b);
+  const __m512i spread0 = _mm512_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5);
+  const __m512i spread1 = _mm512_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10);
+  const __m512i spread2 =
+      _mm512_setr_epi32(10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15);
+  for (int i = 0; i < n; i += 16) {
+    // Bit k of `stored`: float k of the 48 lies within the run.
+    const int count = n - i < 16 ? n - i : 16;
+    const bool full = count == 16;
+    const std::uint64_t stored = full ? ~0ULL : (1ULL << (3 * count)) - 1;
+    const auto lanes = static_cast<std::uint32_t>(full ? 0xffffu : (1u << count) - 1);
+    __m256i a0, b0, a1, b1;
+    PaintCells8(f, columns, origin, i, static_cast<__mmask8>(lanes), &a0, &b0);
+    PaintCells8(f, columns, origin, i + 8, static_cast<__mmask8>(lanes >> 8), &a1, &b1);
+    const __m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(a0), a1, 1);
+    const __m512i bb = _mm512_inserti64x4(_mm512_castsi256_si512(b0), b1, 1);
+    const __m512i ca = _mm512_srai_epi32(a, 3);
+    const __m512i cb = _mm512_srai_epi32(bb, 3);
+    const __m512 fine = CellValue16(fine_key, a, bb);
+    const __mmask16 same =
+        _mm512_cmpeq_epi32_mask(ca, memo_a) & _mm512_cmpeq_epi32_mask(cb, memo_b);
+    __m512 coarse = memo_value;
+    // The last, partial group always hashes its coarse cells (its unused lanes would spoil the
+    // memo).
+    if (!have_memo || same != 0xffff || !full) {
+      coarse = CellValue16(coarse_key, ca, cb);
+      memo_a = _mm512_permutexvar_epi32(last, ca);
+      memo_b = _mm512_permutexvar_epi32(last, cb);
+      memo_value = _mm512_permutexvar_ps(last, coarse);
+      have_memo = true;
+    }
+    // 0.86f + 0.18f * coarse + 0.08f * fine, as written; then Scaled(f.lit, p) as 48 floats.
+    const __m512 p = _mm512_add_ps(
+        _mm512_add_ps(_mm512_set1_ps(0.86f), _mm512_mul_ps(_mm512_set1_ps(0.18f), coarse)),
+        _mm512_mul_ps(_mm512_set1_ps(0.08f), fine));
+    float* out = rgb + 3 * i;
+    _mm512_mask_storeu_ps(out, static_cast<__mmask16>(stored),
+                          _mm512_mul_ps(lit0, _mm512_permutexvar_ps(spread0, p)));
+    _mm512_mask_storeu_ps(out + 16, static_cast<__mmask16>(stored >> 16),
+                          _mm512_mul_ps(lit1, _mm512_permutexvar_ps(spread1, p)));
+    _mm512_mask_storeu_ps(out + 32, static_cast<__mmask16>(stored >> 32),
+                          _mm512_mul_ps(lit2, _mm512_permutexvar_ps(spread2, p)));
+  }
+  return n;
+}
+
+#undef AUTOCHAIR_AVX512
+#pragma GCC diagnostic pop
+#pragma GCC pop_options
 #endif
 
 }  // namespace
 
 template <Material M>
 void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay* rays, int n,
-                               const Eigen::Vector3d& o, float* rgb) {
+                               const Eigen::Vector3d& o, float* rgb, const RunColumns* columns) {
   PatternCell cell;
   Color color = f.lit;  // Scaled(f.lit, pattern of `cell`)
   bool have_cell = false;
@@ -316,7 +451,8 @@ void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay
                            {f.lit.r, f.lit.g, f.lit.b},
                            f.texture.keys[0],
                            f.texture.keys[1]};
-        i = ShadePaintAvx2(pf, hits, rays, n, o, rgb);
+        if (UseAvx512() && columns != nullptr) i = ShadePaintAvx512(pf, *columns, n, o, rgb);
+        i = ShadePaintAvx2(pf, hits, rays, columns, i, n, o, rgb);
       }
 #endif
       // Four pixels at a time: their four fine cells hashed at once, and the coarse cell (8 x 8
@@ -410,7 +546,7 @@ void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay
 }
 
 void FrameShader::ShadeRun(const RawHit* hits, const PixelRay* rays, int n,
-                           const Eigen::Vector3d& o, float* rgb) {
+                           const Eigen::Vector3d& o, float* rgb, const RunColumns* columns) {
   const int index = FaceIndex(hits[0]);
   if (index == kSide) {  // a cylinder's side: the material chosen once per run
     const Primitive& p = *hits[0].primitive;
@@ -436,7 +572,7 @@ void FrameShader::ShadeRun(const RawHit* hits, const PixelRay* rays, int n,
   }
   const Face& f = faces_[index];
   WithMaterial(f.texture.material,
-               [&]<Material M>() { ShadeFaceRun<M>(f, hits, rays, n, o, rgb); });
+               [&]<Material M>() { ShadeFaceRun<M>(f, hits, rays, n, o, rgb, columns); });
 }
 
 }  // namespace autochair::hw::sim

@@ -39,12 +39,20 @@ class FrameShader {
     return c;
   }
 
+  // Optional structure-of-arrays copies of a run's hits[i].t and rays[i].d (x, y, z), each
+  // starting at the run's first pixel, for the wide loops to load four or eight at once.
+  struct RunColumns {
+    const double* t = nullptr;
+    const double* d[3] = {nullptr, nullptr, nullptr};
+  };
+
   // The colours of n neighbouring hits on one surface (the primitive, face and floor part of
   // hits[0]) along rays[0..n) from o, as 3 n floats r g b: Shade's colours, with the face
   // looked up and the material's pattern chosen once per run, and each texture cell's value
-  // computed once while consecutive pixels stay in it.
+  // computed once while consecutive pixels stay in it. `columns`, when given, must hold the
+  // same values as hits and rays (same bytes either way).
   void ShadeRun(const RawHit* hits, const PixelRay* rays, int n, const Eigen::Vector3d& o,
-                float* rgb);
+                float* rgb, const RunColumns* columns = nullptr);
 
  private:
   struct Face {
@@ -76,7 +84,7 @@ class FrameShader {
   int BuildFace(const RawHit& hit, int slot);
   template <Material M>
   static void ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay* rays, int n,
-                           const Eigen::Vector3d& o, float* rgb);
+                           const Eigen::Vector3d& o, float* rgb, const RunColumns* columns);
   Color ShadeGeneral(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);
   // RayCaster::Describe + ShadeOpaque for a cylinder side, with the texture kept per frame.
   Color ShadeCylinderSide(const RawHit& hit, const Eigen::Vector3d& o, const Eigen::Vector3d& d);

@@ -23,6 +23,15 @@ struct RawHit {
   FloorHit::Part part = FloorHit::Part::kFloor;  // when primitive is null
   bool valid = false;
 
+  // A primitive's hit (the floor fields keep what they were: SameSurface may then split a run
+  // of one face where it crosses a hole's floor, which costs a run, not a byte).
+  void SetPrimitive(double hit_t, const Primitive* p, std::int32_t hit_face) {
+    t = hit_t;
+    primitive = p;
+    face = hit_face;
+    valid = true;
+  }
+
   void SetFloor(const FloorHit& f) {
     t = f.t;
     primitive = nullptr;

@@ -93,7 +93,8 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
 // MakeRowRays' SSE2 loop four pixels at a time; returns where it stopped.
 [[gnu::target("avx2")]] inline int MakeRowRaysAvx2(const Eigen::Vector3d& row,
                                                    const double* const column[3], int n,
-                                                   PixelRay* out, bool level_z) {
+                                                   PixelRay* out, bool level_z,
+                                                   double* const* columns_out) {
   const __m256d one = _mm256_set1_pd(1.0);
   const __m256d rx = _mm256_set1_pd(row.x()), ry = _mm256_set1_pd(row.y());
   const __m256d rz = _mm256_set1_pd(row.z());
@@ -106,6 +107,11 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
     const __m256d ix = _mm256_div_pd(one, dx);
     const __m256d iy = _mm256_div_pd(one, dy);
     const __m256d iz = level_z ? row_iz : _mm256_div_pd(one, dz);
+    if (columns_out != nullptr) {
+      _mm256_storeu_pd(columns_out[0] + u, dx);
+      _mm256_storeu_pd(columns_out[1] + u, dy);
+      _mm256_storeu_pd(columns_out[2] + u, dz);
+    }
     // Lanes (0, 2) and (1, 3) of the pairs [dx dy], [dz ix], [iy iz].
     const __m256d p0 = _mm256_unpacklo_pd(dx, dy), q0 = _mm256_unpackhi_pd(dx, dy);
     const __m256d p1 = _mm256_unpacklo_pd(dz, ix), q1 = _mm256_unpackhi_pd(dz, ix);
@@ -130,14 +136,16 @@ inline PixelRay MakePixelRay(const Eigen::Vector3d& d) {
 // same bits).
 // With `level` (column[2] all zeros: a camera without roll) and row.z() != 0 every ray of the
 // row has d.z = row.z() exactly, so its inverse is one division for the row.
+// With `columns_out` (three arrays of n) the directions are also stored as structure of arrays,
+// out[u].d(axis) in columns_out[axis][u], for loops that load four or eight at once.
 inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3], int n,
-                        PixelRay* out, bool level = false) {
+                        PixelRay* out, bool level = false, double* const* columns_out = nullptr) {
   int u = 0;
 #if defined(__SSE2__)
   static_assert(sizeof(PixelRay) == 6 * sizeof(double) && offsetof(PixelRay, inv) == 24,
                 "PixelRay is d then inv, six doubles");
 #if defined(__x86_64__)
-  if (UseAvx2()) u = MakeRowRaysAvx2(row, column, n, out, level && row.z() != 0);
+  if (UseAvx2()) u = MakeRowRaysAvx2(row, column, n, out, level && row.z() != 0, columns_out);
 #endif
   const __m128d one = _mm_set1_pd(1.0);
   const __m128d rx = _mm_set1_pd(row.x()), ry = _mm_set1_pd(row.y()), rz = _mm_set1_pd(row.z());
@@ -150,6 +158,11 @@ inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3
     const __m128d ix = _mm_div_pd(one, dx);
     const __m128d iy = _mm_div_pd(one, dy);
     const __m128d iz = level_z ? row_iz : _mm_div_pd(one, dz);
+    if (columns_out != nullptr) {
+      _mm_storeu_pd(columns_out[0] + u, dx);
+      _mm_storeu_pd(columns_out[1] + u, dy);
+      _mm_storeu_pd(columns_out[2] + u, dz);
+    }
     // Each ray's six doubles [dx dy dz ix iy iz] in three stores.
     auto* a = reinterpret_cast<double*>(&out[u]);
     auto* b = reinterpret_cast<double*>(&out[u + 1]);
@@ -163,6 +176,9 @@ inline void MakeRowRays(const Eigen::Vector3d& row, const double* const column[3
 #endif
   for (; u < n; ++u) {
     out[u] = MakePixelRay(row + Eigen::Vector3d(column[0][u], column[1][u], column[2][u]));
+    if (columns_out != nullptr) {
+      for (int axis = 0; axis < 3; ++axis) columns_out[axis][u] = out[u].d(axis);
+    }
   }
 }
 

@@ -99,16 +99,19 @@ TEST_P(BundledWorldFrames, TwoRunsAndBothRenderersGiveTheSameBytes) {
   }
 }
 
-// The AVX2 loops (chosen at run time) and the SSE2 ones give the same bytes, so a frame does not
-// depend on the machine. On a CPU without AVX2 both runs take the SSE2 paths.
-TEST_P(BundledWorldFrames, BaselineAndAvx2PathsGiveTheSameBytes) {
+// The AVX2 and AVX-512 loops (chosen at run time) and the SSE2 ones give the same bytes, so a
+// frame does not depend on the machine. On a CPU without them the runs take the lower paths.
+TEST_P(BundledWorldFrames, BaselineAvx2AndAvx512PathsGiveTheSameBytes) {
   auto world = LoadBundledWorld(GetParam());
   ASSERT_TRUE(world.ok()) << world.status().message();
   const std::vector<FrameHashes> best = HashViews(*world, DepthCameraOptions{});
   CapSimdLevel(SimdLevel::kBaseline);
   const std::vector<FrameHashes> baseline = HashViews(*world, DepthCameraOptions{});
   CapSimdLevel(SimdLevel::kAvx2);
+  const std::vector<FrameHashes> avx2 = HashViews(*world, DepthCameraOptions{});
+  CapSimdLevel(SimdLevel::kAvx512);  // the CPU's best again
   EXPECT_EQ(best, baseline);
+  EXPECT_EQ(avx2, baseline);
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, BundledWorldFrames,
