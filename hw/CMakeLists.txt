@@ -5,5 +5,6 @@ target_link_libraries(hw_core PUBLIC nav_core)
 
 add_subdirectory(sim)
 add_subdirectory(serial)
+add_subdirectory(rnet)
 add_subdirectory(driver)
 add_subdirectory(replay)

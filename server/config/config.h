@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hw/driver/wheelchair_driver.h"
+#include "hw/rnet/rnet_drive.h"
 #include "hw/serial/serial_drive.h"
 #include "hw/sim/simulator.h"
 #include "nav/core/chair_model.h"
@@ -47,18 +48,20 @@ struct LogOptions {
 // Which devices the stack talks to. The embedded default is the simulated chair.
 struct DevicesOptions {
   std::string camera = "sim";             // "sim", or "replay" (a recording folder, see hw/replay)
-  std::string drive = "sim";              // "sim", or "serial" (the joystick emulator board)
+  std::string drive = "sim";              // "sim", "serial" (joystick emulator board), "rnet"
   std::string replay_dir;                 // recording folder for camera "replay"
   bool replay_loop = true;                // start the recording again at its end
   hw::serial::SerialDriveOptions serial;  // for drive "serial"
+  hw::rnet::RnetDriveOptions rnet;        // for drive "rnet"
 
   template <class V>
   void VisitFields(V& v) {
     v.OneOf("camera", camera, "camera source", {"sim", "replay"});
-    v.OneOf("drive", drive, "drive interface", {"sim", "serial"});
+    v.OneOf("drive", drive, "drive interface", {"sim", "serial", "rnet"});
     v.Field("replay_dir", replay_dir, "recording folder for camera \"replay\"");
     v.Field("replay_loop", replay_loop, "loop the recording");
     v.Section("serial", serial, "serial joystick emulator board");
+    v.Section("rnet", rnet, "R-net joystick emulation over SocketCAN (no encoders)");
   }
   nav::Status Validate() const {
     if (camera == "replay" && replay_dir.empty()) {

@@ -1,6 +1,7 @@
 #include "server/runtime/devices.h"
 
 #include "hw/replay/replay_camera.h"
+#include "hw/rnet/rnet_drive.h"
 #include "hw/serial/serial_drive.h"
 #include "hw/sim/sim_devices.h"
 #include "server/runtime/async_sim_camera.h"
@@ -24,6 +25,10 @@ nav::Result<std::shared_ptr<Devices>> OpenDevices(const Config& config, nav::Tim
   }
   if (config.devices.drive == "sim") {
     devices->drive = std::make_unique<hw::sim::SimDrive>(*devices->simulator);
+  } else if (config.devices.drive == "rnet") {
+    auto rnet = hw::rnet::OpenRnetDrive(config.devices.rnet);
+    if (!rnet.ok()) return rnet.status();
+    devices->drive = std::move(rnet).value();
   } else {
     auto serial = hw::serial::SerialDrive::Open(config.devices.serial);
     if (!serial.ok()) return serial.status();

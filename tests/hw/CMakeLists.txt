@@ -26,4 +26,5 @@ autochair_gtest(hw_replay_tests unit replay/replay_camera_test.cc)
 target_link_libraries(hw_replay_tests PRIVATE hw_replay)
 
 add_subdirectory(serial)
+add_subdirectory(rnet)
 add_subdirectory(sim/camera)
