@@ -18,6 +18,7 @@ add_library(server_core STATIC
   api/telemetry.cc
   api/ws_hub.cc
   app/app.cc
+  app/calibrate_camera.cc
   app/data_dir.cc
   config/config.cc
   config/options_json.cc
@@ -44,6 +45,7 @@ add_library(server_core STATIC
 )
 target_link_libraries(server_core PUBLIC
   nav_core maps hw_sim hw_driver hw_replay hw_serial hw_rnet nav_perception nav_perception_memory
+  nav_perception_calibration
   nav_costmap nav_planning nav_control nav_safety nav_executive nav_doors
   nlohmann_json::nlohmann_json Boost::headers Boost::program_options Threads::Threads)
 

@@ -58,6 +58,9 @@ autochair_gtest(server_tests unit
 )
 target_link_libraries(server_tests PRIVATE server_core)
 
+autochair_gtest(server_calibrate_camera_tests unit server/app/calibrate_camera_test.cc)
+target_link_libraries(server_calibrate_camera_tests PRIVATE server_core)
+
 autochair_gtest(api_tests unit
   server/api/api_handler_test.cc
   server/api/api_loopback_test.cc

@@ -15,6 +15,7 @@
 #include "nav/core/clock.h"
 #include "nav/core/log.h"
 #include "server/api/api_server.h"
+#include "server/app/calibrate_camera.h"
 #include "server/app/data_dir.h"
 #include "server/config/config.h"
 #include "server/http/http_listener.h"
@@ -40,8 +41,10 @@ Usage:
                                     create a bearer token (printed once; stored hashed)
   autochaird token revoke --name N [--data-dir D]
                                     revoke every token of an account
+  autochaird calibrate-camera [--config F] [--frames N] [--write]
+                                    measure the camera mount from the floor (see its --help)
 
-Options)";
+)";
 
 int Fail(const std::string& message, int code) {
   std::cerr << "autochaird: " << message << "\n";
@@ -206,6 +209,9 @@ int Serve(const Config& config, const std::string& record_dir) {
 
 int RunAutochaird(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "token") return TokenCommand(args);
+  if (!args.empty() && args[0] == "calibrate-camera") {
+    return CalibrateCameraCommand(args, std::cout, std::cerr);
+  }
   po::options_description options("Options");
   options.add_options()                                                              //
       ("help,h", "show this help")                                                   //
