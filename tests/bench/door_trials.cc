@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "hw/sim/collision.h"
@@ -93,8 +94,19 @@ DoorTrialResult RunDoorTrial(const server::Config& base, const std::string& worl
   runtime.Post(server::DoorCommand{"bench"});
   const nav::Time start = clock.Now();
   double clearance = std::numeric_limits<double>::infinity();
+  std::int64_t logged = 0;  // navigator events already in r.log
   const auto done = [&](const server::RuntimeState& st) {
     const nav::Pose2& pose = sim.true_pose();
+    const auto& events = st.nav.events;
+    const std::int64_t first = st.nav.events_total - static_cast<std::int64_t>(events.size());
+    for (std::int64_t i = std::max(logged, first); i < st.nav.events_total; ++i) {
+      const auto& e = events[static_cast<std::size_t>(i - first)];
+      char line[64];
+      std::snprintf(line, sizeof line, "%6.1f s (%.2f %.2f %.2f) ", nav::ToSeconds(e.stamp - start),
+                    pose.x(), pose.y(), pose.yaw());
+      r.log.push_back(line + e.code + ": " + e.message);
+    }
+    logged = st.nav.events_total;
     if (std::abs((pose.translation() - door.center()).dot(beyond)) < kPassingBand) {
       const auto rect = hw::sim::FootprintRect(pose, sim.chair());
       clearance = std::min({clearance, hw::sim::RectCircleDistance(rect, door.left, 0.0),

@@ -37,6 +37,8 @@ struct DoorTrialResult {
   double time_s = 0.0;
   std::vector<double> detect_ms;
   std::string outcome;  // the mission's phase and failure, for the record
+  // The navigator's events with the true pose when each came (x y yaw, m, rad), for --trace.
+  std::vector<std::string> log;
 };
 
 // Runs one trial in lockstep: `config` is used as given except for the world, the start, the

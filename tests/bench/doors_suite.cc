@@ -86,6 +86,7 @@ nav::Result<BenchReport> RunDoorsSuite(const BenchContext& ctx) {
                      c.door.c_str(), t.start.x(), t.start.y(), t.start.yaw(),
                      r.traversed ? "through" : "NOT through", r.contact ? " CONTACT" : "",
                      r.outcome.c_str(), r.perceived_width_m, r.time_s);
+        for (const std::string& l : r.log) std::fprintf(stderr, "    %s\n", l.c_str());
       }
     }
   }
