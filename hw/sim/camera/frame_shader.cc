@@ -148,7 +148,7 @@ inline __m128 CellValue4(__m128i key, __m128i ix, __m128i iy) {
 #endif
 
 #if defined(__x86_64__)
-// A paint face's shading constants, for the AVX2 loop below.
+// A face's shading constants, for the wide paint and wood loops below.
 struct PaintFace {
   double ux, uy, u0, vx, vy, vz, v0;
   float lit[3];
@@ -297,12 +297,11 @@ struct PaintFace {
                        _mm512_set1_ps(1.0f / 16777216.0f));
 }
 
-// PaintCells4 for pixels i..i+7, from the columns; the lanes outside `lanes` get the cells of
-// t = 0 (and are not to be stored).
-[[AUTOCHAIR_AVX512]] inline void PaintCells8(const PaintFace& f,
-                                             const FrameShader::RunColumns& columns,
-                                             const __m512d o[3], int i, __mmask8 lanes, __m256i* a,
-                                             __m256i* b) {
+// A face's surface coordinates (u, v) at pixels i..i+7, from the columns: PaintCells4's
+// arithmetic eight wide. The lanes outside `lanes` get those of t = 0 (and are not to be stored).
+[[AUTOCHAIR_AVX512]] inline void FaceUv8(const PaintFace& f, const FrameShader::RunColumns& columns,
+                                         const __m512d o[3], int i, __mmask8 lanes, __m512d* u,
+                                         __m512d* v) {
   const __m512d t = _mm512_maskz_loadu_pd(lanes, columns.t + i);
   const __m512d x =
       _mm512_add_pd(o[0], _mm512_mul_pd(t, _mm512_maskz_loadu_pd(lanes, columns.d[0] + i)));
@@ -310,17 +309,94 @@ struct PaintFace {
       _mm512_add_pd(o[1], _mm512_mul_pd(t, _mm512_maskz_loadu_pd(lanes, columns.d[1] + i)));
   const __m512d z =
       _mm512_add_pd(o[2], _mm512_mul_pd(t, _mm512_maskz_loadu_pd(lanes, columns.d[2] + i)));
-  const __m512d u = _mm512_add_pd(
+  *u = _mm512_add_pd(
       _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(f.ux), x), _mm512_mul_pd(_mm512_set1_pd(f.uy), y)),
       _mm512_set1_pd(f.u0));
-  const __m512d v =
-      _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(f.vx), x),
-                                                _mm512_mul_pd(_mm512_set1_pd(f.vy), y)),
-                                  _mm512_mul_pd(_mm512_set1_pd(f.vz), z)),
-                    _mm512_set1_pd(f.v0));
+  *v = _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(f.vx), x),
+                                                 _mm512_mul_pd(_mm512_set1_pd(f.vy), y)),
+                                   _mm512_mul_pd(_mm512_set1_pd(f.vz), z)),
+                     _mm512_set1_pd(f.v0));
+}
+
+// PaintCells4 for pixels i..i+7, from the columns.
+[[AUTOCHAIR_AVX512]] inline void PaintCells8(const PaintFace& f,
+                                             const FrameShader::RunColumns& columns,
+                                             const __m512d o[3], int i, __mmask8 lanes, __m256i* a,
+                                             __m256i* b) {
+  __m512d u, v;
+  FaceUv8(f, columns, o, i, lanes, &u, &v);
   const __m512d scale = _mm512_set1_pd(25.0);  // kCellScale<kPaint>
   *a = FloorToInt8(_mm512_mul_pd(u, scale));
   *b = FloorToInt8(_mm512_mul_pd(v, scale));
+}
+
+// CellAt<kWood> of pixels i..i+7, from the columns: board (a), board row (b), grain line (c).
+[[AUTOCHAIR_AVX512]] inline void WoodCells8(const PaintFace& f,
+                                            const FrameShader::RunColumns& columns,
+                                            const __m512d o[3], int i, __mmask8 lanes, __m256i* a,
+                                            __m256i* b, __m256i* c) {
+  __m512d u, v;
+  FaceUv8(f, columns, o, i, lanes, &u, &v);
+  const __m256i board_row =
+      _mm256_srai_epi32(FloorToInt8(_mm512_mul_pd(v, _mm512_set1_pd(62.5))), 3);
+  const __m256i along = _mm256_add_epi32(FloorToInt8(_mm512_mul_pd(u, _mm512_set1_pd(62.5))),
+                                         _mm256_mullo_epi32(board_row, _mm256_set1_epi32(23)));
+  *a = _mm256_srai_epi32(along, 6);
+  *b = board_row;
+  *c = FloorToInt8(_mm512_mul_pd(v, _mm512_set1_pd(250.0)));
+}
+
+// Bit k of the result: float k of a group's 48 outputs (pixel k / 3, channel k % 3) lies within
+// its `count` pixels.
+inline std::uint64_t StoredFloats(int count) {
+  return count == 16 ? ~0ULL : (1ULL << (3 * count)) - 1;
+}
+
+// Scaled(lit, p) of sixteen pixels, stored as 48 floats r g b r g b ... under `stored`.
+[[AUTOCHAIR_AVX512]] inline void StoreLit16(const float lit[3], __m512 p, std::uint64_t stored,
+                                            float* out) {
+  const float r = lit[0], g = lit[1], b = lit[2];
+  const __m512 lit0 = _mm512_setr_ps(r, g, b, r, g, b, r, g, b, r, g, b, r, g, b, r);
+  const __m512 lit1 = _mm512_setr_ps(g, b, r, g, b, r, g, b, r, g, b, r, g, b, r, g);
+  const __m512 lit2 = _mm512_setr_ps(b, r, g, b, r, g, b, r, g, b, r, g, b, r, g, b);
+  const __m512i spread0 = _mm512_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5);
+  const __m512i spread1 = _mm512_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10);
+  const __m512i spread2 =
+      _mm512_setr_epi32(10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15);
+  _mm512_mask_storeu_ps(out, static_cast<__mmask16>(stored),
+                        _mm512_mul_ps(lit0, _mm512_permutexvar_ps(spread0, p)));
+  _mm512_mask_storeu_ps(out + 16, static_cast<__mmask16>(stored >> 16),
+                        _mm512_mul_ps(lit1, _mm512_permutexvar_ps(spread1, p)));
+  _mm512_mask_storeu_ps(out + 32, static_cast<__mmask16>(stored >> 32),
+                        _mm512_mul_ps(lit2, _mm512_permutexvar_ps(spread2, p)));
+}
+
+// The wood loop of ShadeFaceRun sixteen pixels at a time, from the columns, the last up to
+// fifteen masked: CellAt<kWood> and CellPattern<kWood> with both hashes in every lane (no memo
+// per cell), the same values in the same order, so the same bits. Shades all n.
+[[AUTOCHAIR_AVX512]] int ShadeWoodAvx512(const PaintFace& f, const FrameShader::RunColumns& columns,
+                                         int n, const Eigen::Vector3d& o, float* rgb) {
+  const __m512d origin[3] = {_mm512_set1_pd(o.x()), _mm512_set1_pd(o.y()), _mm512_set1_pd(o.z())};
+  const __m512i fine_key = _mm512_set1_epi32(static_cast<int>(f.fine_key));
+  const __m512i coarse_key = _mm512_set1_epi32(static_cast<int>(f.coarse_key));
+  for (int i = 0; i < n; i += 16) {
+    const int count = n - i < 16 ? n - i : 16;
+    const auto lanes = static_cast<std::uint32_t>(count == 16 ? 0xffffu : (1u << count) - 1);
+    __m256i a0, b0, c0, a1, b1, c1;
+    WoodCells8(f, columns, origin, i, static_cast<__mmask8>(lanes), &a0, &b0, &c0);
+    WoodCells8(f, columns, origin, i + 8, static_cast<__mmask8>(lanes >> 8), &a1, &b1, &c1);
+    const __m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(a0), a1, 1);
+    const __m512i b = _mm512_inserti64x4(_mm512_castsi256_si512(b0), b1, 1);
+    const __m512i c = _mm512_inserti64x4(_mm512_castsi256_si512(c0), c1, 1);
+    // tone = 0.78f + 0.30f * coarse; tone * (0.90f + 0.14f * fine), as written.
+    const __m512 tone = _mm512_add_ps(
+        _mm512_set1_ps(0.78f), _mm512_mul_ps(_mm512_set1_ps(0.30f), CellValue16(coarse_key, a, b)));
+    const __m512 p = _mm512_mul_ps(
+        tone, _mm512_add_ps(_mm512_set1_ps(0.90f),
+                            _mm512_mul_ps(_mm512_set1_ps(0.14f), CellValue16(fine_key, a, c))));
+    StoreLit16(f.lit, p, StoredFloats(count), rgb + 3 * i);
+  }
+  return n;
 }
 
 // ShadePaintAvx2's loop sixteen pixels at a time, from the columns, the last up to fifteen with
@@ -335,20 +411,9 @@ struct PaintFace {
   __m512i memo_a = _mm512_setzero_si512(), memo_b = _mm512_setzero_si512();
   __m512 memo_value = _mm512_setzero_ps();
   bool have_memo = false;
-  // Output float k of the 48 is channel k % 3 of pixel k / 3.
-  const float r = f.lit[0], g = f.lit[1], b = f.lit[2];
-  const __m512 lit0 = _mm512_setr_ps(r, g, b, r, g, b, r, g, b, r, g, b, r, g, b, r);
-  const __m512 lit1 = _mm512_setr_ps(g, b, r, g, b, r, g, b, r, g, b, r, g, b, r, g);
-  const __m512 lit2 = _mm512_setr_ps(b, r, g, b, r, g, b, r, g, b, r, g, b, r, g, b);
-  const __m512i spread0 = _mm512_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5);
-  const __m512i spread1 = _mm512_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7, 8, 8, 8, 9, 9, 9, 10, 10);
-  const __m512i spread2 =
-      _mm512_setr_epi32(10, 11, 11, 11, 12, 12, 12, 13, 13, 13, 14, 14, 14, 15, 15, 15);
   for (int i = 0; i < n; i += 16) {
-    // Bit k of `stored`: float k of the 48 lies within the run.
     const int count = n - i < 16 ? n - i : 16;
     const bool full = count == 16;
-    const std::uint64_t stored = full ? ~0ULL : (1ULL << (3 * count)) - 1;
     const auto lanes = static_cast<std::uint32_t>(full ? 0xffffu : (1u << count) - 1);
     __m256i a0, b0, a1, b1;
     PaintCells8(f, columns, origin, i, static_cast<__mmask8>(lanes), &a0, &b0);
@@ -374,13 +439,7 @@ struct PaintFace {
     const __m512 p = _mm512_add_ps(
         _mm512_add_ps(_mm512_set1_ps(0.86f), _mm512_mul_ps(_mm512_set1_ps(0.18f), coarse)),
         _mm512_mul_ps(_mm512_set1_ps(0.08f), fine));
-    float* out = rgb + 3 * i;
-    _mm512_mask_storeu_ps(out, static_cast<__mmask16>(stored),
-                          _mm512_mul_ps(lit0, _mm512_permutexvar_ps(spread0, p)));
-    _mm512_mask_storeu_ps(out + 16, static_cast<__mmask16>(stored >> 16),
-                          _mm512_mul_ps(lit1, _mm512_permutexvar_ps(spread1, p)));
-    _mm512_mask_storeu_ps(out + 32, static_cast<__mmask16>(stored >> 32),
-                          _mm512_mul_ps(lit2, _mm512_permutexvar_ps(spread2, p)));
+    StoreLit16(f.lit, p, StoredFloats(count), rgb + 3 * i);
   }
   return n;
 }
@@ -413,6 +472,23 @@ void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay
     rgb[3 * i + 2] = c.b;
   };
   int i = 0;
+#if defined(__x86_64__)
+  if constexpr (M == Material::kWood) {
+    if (UseAvx512() && columns != nullptr) {
+      const PaintFace wf{f.ux,
+                         f.uy,
+                         f.u0,
+                         f.vx,
+                         f.vy,
+                         f.vz,
+                         f.v0,
+                         {f.lit.r, f.lit.g, f.lit.b},
+                         f.texture.keys[0],
+                         f.texture.keys[1]};
+      i = ShadeWoodAvx512(wf, *columns, n, o, rgb);
+    }
+  }
+#endif
 #if defined(__SSE2__)
   if constexpr (kUniformCells<M>) {
     // Shade's arithmetic for two pixels at once: the same products and sums in the same
