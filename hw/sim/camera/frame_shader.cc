@@ -155,6 +155,20 @@ struct PaintFace {
   std::uint32_t coarse_key, fine_key;
 };
 
+template <class Face>
+PaintFace FaceConstants(const Face& f) {
+  return {f.ux,
+          f.uy,
+          f.u0,
+          f.vx,
+          f.vy,
+          f.vz,
+          f.v0,
+          {f.lit.r, f.lit.g, f.lit.b},
+          f.texture.keys[0],
+          f.texture.keys[1]};
+}
+
 // FloorToInt2 for four values.
 [[gnu::target("avx2")]] inline __m128i FloorToInt4(__m256d x) {
   constexpr double kShift = 1048576.0;
@@ -475,17 +489,7 @@ void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay
 #if defined(__x86_64__)
   if constexpr (M == Material::kWood) {
     if (UseAvx512() && columns != nullptr) {
-      const PaintFace wf{f.ux,
-                         f.uy,
-                         f.u0,
-                         f.vx,
-                         f.vy,
-                         f.vz,
-                         f.v0,
-                         {f.lit.r, f.lit.g, f.lit.b},
-                         f.texture.keys[0],
-                         f.texture.keys[1]};
-      i = ShadeWoodAvx512(wf, *columns, n, o, rgb);
+      i = ShadeWoodAvx512(FaceConstants(f), *columns, n, o, rgb);
     }
   }
 #endif
@@ -517,16 +521,7 @@ void FrameShader::ShadeFaceRun(const Face& f, const RawHit* hits, const PixelRay
     if constexpr (M == Material::kPaint) {
 #if defined(__x86_64__)
       if (UseAvx2()) {
-        const PaintFace pf{f.ux,
-                           f.uy,
-                           f.u0,
-                           f.vx,
-                           f.vy,
-                           f.vz,
-                           f.v0,
-                           {f.lit.r, f.lit.g, f.lit.b},
-                           f.texture.keys[0],
-                           f.texture.keys[1]};
+        const PaintFace pf = FaceConstants(f);
         if (UseAvx512() && columns != nullptr) i = ShadePaintAvx512(pf, *columns, n, o, rgb);
         i = ShadePaintAvx2(pf, hits, rays, columns, i, n, o, rgb);
       }
