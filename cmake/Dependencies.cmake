@@ -16,3 +16,27 @@ find_package(PkgConfig REQUIRED)
 if(AUTOCHAIR_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
+
+# OpenNI2 cameras (hw/openni2), optional: Debian's libopenni2-dev (deploy/setup installs it).
+# Without it camera "openni2" is refused at config load; AUTOCHAIR_WITH_OPENNI2=OFF forces that.
+option(AUTOCHAIR_WITH_OPENNI2 "Build the OpenNI2 camera when libopenni2-dev is found" ON)
+if(AUTOCHAIR_WITH_OPENNI2)
+  pkg_check_modules(OPENNI2 QUIET IMPORTED_TARGET libopenni2)
+  if(OPENNI2_FOUND)
+    add_library(autochair::openni2 ALIAS PkgConfig::OPENNI2)
+  else()
+    find_path(OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2)
+    find_library(OPENNI2_LIBRARY OpenNI2)
+    if(OPENNI2_INCLUDE_DIR AND OPENNI2_LIBRARY)
+      add_library(autochair::openni2 INTERFACE IMPORTED)
+      set_target_properties(autochair::openni2 PROPERTIES
+        INTERFACE_INCLUDE_DIRECTORIES "${OPENNI2_INCLUDE_DIR}"
+        INTERFACE_LINK_LIBRARIES "${OPENNI2_LIBRARY}")
+    endif()
+  endif()
+endif()
+if(TARGET autochair::openni2)
+  message(STATUS "OpenNI2 found: camera \"openni2\" is built")
+else()
+  message(STATUS "OpenNI2 not found (libopenni2-dev): camera \"openni2\" is not built")
+endif()

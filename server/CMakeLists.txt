@@ -44,7 +44,7 @@ add_library(server_core STATIC
   runtime/thread_priority.cc
 )
 target_link_libraries(server_core PUBLIC
-  nav_core maps hw_sim hw_driver hw_replay hw_serial hw_rnet nav_perception nav_perception_memory
+  nav_core maps hw_sim hw_driver hw_replay hw_openni2 hw_serial hw_rnet nav_perception nav_perception_memory
   nav_perception_calibration
   nav_costmap nav_planning nav_control nav_safety nav_executive nav_doors
   nlohmann_json::nlohmann_json Boost::headers Boost::program_options Threads::Threads)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hw/driver/wheelchair_driver.h"
+#include "hw/openni2/openni2_options.h"
 #include "hw/rnet/rnet_drive.h"
 #include "hw/serial/serial_drive.h"
 #include "hw/sim/simulator.h"
@@ -47,25 +48,33 @@ struct LogOptions {
 
 // Which devices the stack talks to. The embedded default is the simulated chair.
 struct DevicesOptions {
-  std::string camera = "sim";             // "sim", or "replay" (a recording folder, see hw/replay)
-  std::string drive = "sim";              // "sim", "serial" (joystick emulator board), "rnet"
-  std::string replay_dir;                 // recording folder for camera "replay"
-  bool replay_loop = true;                // start the recording again at its end
-  hw::serial::SerialDriveOptions serial;  // for drive "serial"
-  hw::rnet::RnetDriveOptions rnet;        // for drive "rnet"
+  std::string camera = "sim";                 // "sim", "replay" (a recording folder), "openni2"
+  std::string drive = "sim";                  // "sim", "serial" (joystick emulator board), "rnet"
+  std::string replay_dir;                     // recording folder for camera "replay"
+  bool replay_loop = true;                    // start the recording again at its end
+  hw::serial::SerialDriveOptions serial;      // for drive "serial"
+  hw::rnet::RnetDriveOptions rnet;            // for drive "rnet"
+  hw::openni2::OpenNi2CameraOptions openni2;  // for camera "openni2"
 
   template <class V>
   void VisitFields(V& v) {
-    v.OneOf("camera", camera, "camera source", {"sim", "replay"});
+    v.OneOf("camera", camera, "camera source", {"sim", "replay", "openni2"});
     v.OneOf("drive", drive, "drive interface", {"sim", "serial", "rnet"});
     v.Field("replay_dir", replay_dir, "recording folder for camera \"replay\"");
     v.Field("replay_loop", replay_loop, "loop the recording");
     v.Section("serial", serial, "serial joystick emulator board");
     v.Section("rnet", rnet, "R-net joystick emulation over SocketCAN (no encoders)");
+    v.Section("openni2", openni2,
+              "OpenNI2 depth camera (Asus Xtion, PrimeSense, Orbbec Astra, Kinect v1)");
   }
   nav::Status Validate() const {
     if (camera == "replay" && replay_dir.empty()) {
       return nav::Status::Error("invalid_config", "camera \"replay\" needs replay_dir");
+    }
+    if (camera == "openni2" && !hw::openni2::OpenNi2Available()) {
+      return nav::Status::Error("invalid_config",
+                                "camera \"openni2\": this build has no OpenNI2 support (install "
+                                "libopenni2-dev with deploy/setup, then re-run cmake and rebuild)");
     }
     return nav::Status::Ok();
   }

@@ -1,5 +1,6 @@
 #include "server/runtime/devices.h"
 
+#include "hw/openni2/openni2_camera.h"
 #include "hw/replay/replay_camera.h"
 #include "hw/rnet/rnet_drive.h"
 #include "hw/serial/serial_drive.h"
@@ -18,6 +19,11 @@ nav::Result<std::shared_ptr<Devices>> OpenDevices(const Config& config, nav::Tim
   }
   if (config.devices.camera == "sim") {
     devices->camera = std::make_unique<hw::sim::SimCamera>(*devices->simulator);
+  } else if (config.devices.camera == "openni2") {
+    // A missing device is not an error: the camera keeps retrying and reports why in /readyz.
+    auto openni2 = hw::openni2::OpenOpenNi2Camera(config.devices.openni2);
+    if (!openni2.ok()) return openni2.status();
+    devices->camera = std::move(openni2).value();
   } else {
     auto replay = hw::ReplayCamera::Open(config.devices.replay_dir, config.devices.replay_loop);
     if (!replay.ok()) return replay.status();

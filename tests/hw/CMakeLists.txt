@@ -27,4 +27,5 @@ target_link_libraries(hw_replay_tests PRIVATE hw_replay)
 
 add_subdirectory(serial)
 add_subdirectory(rnet)
+add_subdirectory(openni2)
 add_subdirectory(sim/camera)
