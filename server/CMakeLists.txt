@@ -20,6 +20,7 @@ add_library(server_core STATIC
   app/app.cc
   app/calibrate_camera.cc
   app/data_dir.cc
+  app/doctor.cc
   config/config.cc
   config/options_json.cc
   http/http_listener.cc

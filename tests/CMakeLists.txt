@@ -61,6 +61,11 @@ target_link_libraries(server_tests PRIVATE server_core)
 autochair_gtest(server_calibrate_camera_tests unit server/app/calibrate_camera_test.cc)
 target_link_libraries(server_calibrate_camera_tests PRIVATE server_core)
 
+# fake_board.cc: the serial board on a pseudo-terminal (util: openpty), to check that the
+# doctor's drive check sends nothing but neutral commands.
+autochair_gtest(server_doctor_tests unit server/app/doctor_test.cc hw/serial/fake_board.cc)
+target_link_libraries(server_doctor_tests PRIVATE server_core util)
+
 autochair_gtest(api_tests unit
   server/api/api_handler_test.cc
   server/api/api_loopback_test.cc

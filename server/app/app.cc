@@ -17,6 +17,7 @@
 #include "server/api/api_server.h"
 #include "server/app/calibrate_camera.h"
 #include "server/app/data_dir.h"
+#include "server/app/doctor.h"
 #include "server/config/config.h"
 #include "server/http/http_listener.h"
 #include "server/http/static_site.h"
@@ -43,6 +44,8 @@ Usage:
                                     revoke every token of an account
   autochaird calibrate-camera [--config F] [--frames N] [--write]
                                     measure the camera mount from the floor (see its --help)
+  autochaird doctor [--config F] [--data-dir D] [--seconds S] [--json]
+                                    check camera, drive, storage, config and clock
 
 )";
 
@@ -212,6 +215,7 @@ int RunAutochaird(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "calibrate-camera") {
     return CalibrateCameraCommand(args, std::cout, std::cerr);
   }
+  if (!args.empty() && args[0] == "doctor") return DoctorCommand(args, std::cout, std::cerr);
   po::options_description options("Options");
   options.add_options()                                                              //
       ("help,h", "show this help")                                                   //
