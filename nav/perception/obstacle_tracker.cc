@@ -19,8 +19,27 @@ std::int64_t Key(int x, int y) {
 
 }  // namespace
 
+bool ObstacleTracker::SeenWhole(const LaserScan& scan, int first_bin, double first_range,
+                                int last_bin, double last_range) const {
+  const int n = static_cast<int>(scan.ranges.size());
+  if (n == 0) return false;
+  // Bins wrap round the full circle.
+  auto seen_past = [&](int bin, double range) {
+    const float r = scan.ranges[static_cast<std::size_t>(((bin % n) + n) % n)];
+    return !std::isnan(r) && r >= range - options_.partial_margin_m;
+  };
+  for (int k = 1; k <= options_.partial_bins; ++k) {
+    if (!seen_past(first_bin - k, first_range) || !seen_past(last_bin + k, last_range)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::vector<ObstacleTracker::Cluster> ObstacleTracker::Clusters(
-    const std::vector<Eigen::Vector2d>& points) const {
+    const std::vector<Eigen::Vector2d>& points, const Pose2& sensor, const LaserScan& scan) const {
+  const Pose2 base_T_map = sensor.inverse();
+  const bool has_scan = !scan.ranges.empty() && scan.angle_increment > 0;
   // Connected components of the occupied cells of a grid of cluster_gap_m cells.
   const double cell = options_.cluster_gap_m;
   std::unordered_map<std::int64_t, std::vector<int>> cells;
@@ -42,6 +61,11 @@ std::vector<ObstacleTracker::Cluster> ObstacleTracker::Clusters(
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     Eigen::Vector2d lo = p0, hi = p0;
     int count = 0;
+    // The cluster's angular ends as the sensor saw them: bearings relative to the first point
+    // (no wrap inside a cluster), with the ranges there.
+    const Eigen::Vector2d b0 = base_T_map * p0;
+    const double bearing0 = std::atan2(b0.y(), b0.x());
+    double min_rel = 0, max_rel = 0, min_range = b0.norm(), max_range = b0.norm();
     while (!stack.empty()) {
       const auto [x, y] = stack.back();
       stack.pop_back();
@@ -50,6 +74,16 @@ std::vector<ObstacleTracker::Cluster> ObstacleTracker::Clusters(
         lo = lo.cwiseMin(points[i]);
         hi = hi.cwiseMax(points[i]);
         ++count;
+        const Eigen::Vector2d b = base_T_map * points[i];
+        const double rel = std::remainder(std::atan2(b.y(), b.x()) - bearing0, 2 * M_PI);
+        if (rel < min_rel) {
+          min_rel = rel;
+          min_range = b.norm();
+        }
+        if (rel > max_rel) {
+          max_rel = rel;
+          max_range = b.norm();
+        }
       }
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
@@ -68,14 +102,22 @@ std::vector<ObstacleTracker::Cluster> ObstacleTracker::Clusters(
     // width across the view and half of it in depth, so the diagonal would add 0.03 m to a
     // 0.25 m person, and two lanes of people in a 2 m corridor would leave a waiting chair no
     // room between them.
-    out.push_back({sum / count, 0.5 * extent.maxCoeff()});
+    bool whole = true;
+    if (has_scan) {
+      auto bin = [&](double rel) {
+        return static_cast<int>(
+            std::floor((bearing0 + rel - scan.angle_min) / scan.angle_increment));
+      };
+      whole = SeenWhole(scan, bin(min_rel), min_range, bin(max_rel), max_range);
+    }
+    out.push_back({sum / count, 0.5 * extent.maxCoeff(), whole});
   }
   return out;
 }
 
 void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& points,
                              const Pose2& sensor, const LaserScan& scan) {
-  const std::vector<Cluster> clusters = Clusters(points);
+  const std::vector<Cluster> clusters = Clusters(points, sensor, scan);
   // Predict every track to this frame.
   for (Track& t : tracks_) {
     const double dt = ToSeconds(stamp - t.stamp);
@@ -103,6 +145,7 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     track_used[p.track] = cluster_used[p.cluster] = true;
     Track& t = tracks_[p.track];
     const Cluster& c = clusters[p.cluster];
+    if (!c.whole) continue;  // seen, so not missed; but its centre says little
     const double dt = ToSeconds(stamp - t.last_seen);
     const Eigen::Vector2d residual = c.centre - t.position;
     t.position += options_.position_gain * residual;
@@ -130,7 +173,7 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
   }
   tracks_ = std::move(kept);
   for (std::size_t j = 0; j < clusters.size(); ++j) {
-    if (cluster_used[j]) continue;
+    if (cluster_used[j] || !clusters[j].whole) continue;
     Track t;
     t.id = next_id_++;
     t.position = clusters[j].centre;

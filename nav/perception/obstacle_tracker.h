@@ -30,6 +30,13 @@ struct TrackerOptions {
   double min_radius_m = 0.2;        // a moving obstacle's disc is at least this big, m
   double radius_margin_m = 0.05;    // added to a cluster's half extent, m
   double view_margin_m = 0.5;       // in view: this much nearer than the scan's range there, m
+  // A cluster seen only in part (cut by the edge of the view, or by something nearer in front
+  // of one end) has a centre that moves as the view moves: the stub of a wall beside a door,
+  // a leaf seen past its frame. It neither starts nor updates a track (a track that matches it
+  // is kept as it was). A cluster is partial when one of the partial_bins scan bins beyond
+  // either of its ends is unknown or reads nearer than that end by partial_margin_m.
+  int partial_bins = 2;
+  double partial_margin_m = 0.2;  // m
   // Where a walking person has been and left is free (their trail): the obstacle memory forgets
   // it. A trail point is kept every trail_spacing_m; it is vacated once the person is two radii
   // plus vacated_margin_m away, and only for tracks that have walked min_walk_m from where they
@@ -56,6 +63,11 @@ struct TrackerOptions {
     v.Field("radius_margin_m", radius_margin_m, "added to a cluster's half extent, m", Range{0, 1});
     v.Field("view_margin_m", view_margin_m,
             "a track this far inside the scan's range is in view, m", Range{0, 5});
+    v.Field("partial_bins", partial_bins,
+            "scan bins beyond a cluster's ends that must be seen past for it to count whole",
+            Range{0, 20});
+    v.Field("partial_margin_m", partial_margin_m,
+            "a bin beyond an end this much nearer occludes the cluster, m", Range{0, 5});
     v.Field("trail_spacing_m", trail_spacing_m, "spacing of a walking track's trail points, m",
             Range{0.02, 1});
     v.Field("vacated_margin_m", vacated_margin_m,
@@ -105,8 +117,14 @@ class ObstacleTracker {
   struct Cluster {
     Eigen::Vector2d centre;
     double radius;
+    bool whole;  // seen whole, not cut by the view's edge or by something nearer
   };
-  std::vector<Cluster> Clusters(const std::vector<Eigen::Vector2d>& points) const;
+  std::vector<Cluster> Clusters(const std::vector<Eigen::Vector2d>& points, const Pose2& sensor,
+                                const LaserScan& scan) const;
+  // Whether a cluster whose points span scan bins [first_bin, last_bin], the end ones at
+  // first_range and last_range (m), is seen whole.
+  bool SeenWhole(const LaserScan& scan, int first_bin, double first_range, int last_bin,
+                 double last_range) const;
 
   TrackerOptions options_;
   std::vector<Track> tracks_;
