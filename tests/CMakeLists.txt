@@ -52,6 +52,7 @@ autochair_gtest(server_tests unit
   server/http/request_handler_test.cc
   server/runtime/async_sim_camera_test.cc
   server/runtime/lockstep_runner_test.cc
+  server/runtime/perception_stage_test.cc
   server/runtime/realtime_runner_test.cc
   server/runtime/runtime_test.cc
   server/runtime/stack_test.cc

@@ -52,6 +52,11 @@ bool SameIntrinsics(const CameraIntrinsics& a, const CameraIntrinsics& b) {
 
 }  // namespace
 
+bool PerceptionPipeline::MadeFor(const CameraIntrinsics& k) const {
+  return k.width == intrinsics_.width && k.height == intrinsics_.height &&
+         SameIntrinsics(k, intrinsics_);
+}
+
 PerceptionPipeline::PerceptionPipeline(PerceptionOptions options, CameraIntrinsics intrinsics,
                                        CameraMount mount)
     : options_(std::move(options)), intrinsics_(intrinsics), mount_(mount) {

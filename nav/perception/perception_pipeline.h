@@ -39,6 +39,10 @@ class PerceptionPipeline {
   // Ok, or why every Process call will fail (bad options, intrinsics or mount).
   const Status& status() const { return status_; }
   const PerceptionOptions& options() const { return options_; }
+  // Whether frames with intrinsics `k` are the ones the rays were made for (size and
+  // calibration), i.e. Process will not refuse them as "frame_size_mismatch" or
+  // "intrinsics_mismatch".
+  bool MadeFor(const CameraIntrinsics& k) const;
   const DepthRays& rays() const { return rays_; }
   const ScanProjector& scan_projector() const { return scan_; }
   double min_range() const { return min_range_; }  // effective depth limits, m: the tighter

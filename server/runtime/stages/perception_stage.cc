@@ -1,5 +1,7 @@
 #include "server/runtime/stages/perception_stage.h"
 
+#include "nav/core/log.h"
+
 namespace autochair::server {
 namespace {
 
@@ -12,7 +14,9 @@ PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& optio
                                  const nav::perception::ObstacleMemoryOptions& memory,
                                  const nav::CameraIntrinsics& intrinsics,
                                  const nav::CameraMount& mount)
-    : pipeline_(options, intrinsics, mount),
+    : options_(options),
+      mount_(mount),
+      pipeline_(std::make_unique<nav::perception::PerceptionPipeline>(options, intrinsics, mount)),
       memory_(memory),
       sensor_origin_base_(mount.base_T_camera().translation().cast<float>()),
       poses_(kPoseHistoryS, kPoseExtrapolateS) {}
@@ -22,7 +26,20 @@ void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
   ForgetVacated(state);
   if (!state.frame || state.frame == last_frame_) return;
   last_frame_ = state.frame;
-  auto result = pipeline_.Process(*state.frame, tick.now);
+  if (!pipeline_->MadeFor(state.frame->intrinsics)) {
+    // A device with its own calibration: rays for it, unless it is unusable (the old pipeline
+    // then refuses the frame with the reason).
+    auto adopted = std::make_unique<nav::perception::PerceptionPipeline>(
+        options_, state.frame->intrinsics, mount_);
+    if (adopted->status().ok()) {
+      const nav::CameraIntrinsics& k = state.frame->intrinsics;
+      LOG_INFO("perception") << "camera calibration " << k.width << "x" << k.height << " fx "
+                             << k.fx << " fy " << k.fy << " cx " << k.cx << " cy " << k.cy
+                             << ": depth rays rebuilt for it";
+      pipeline_ = std::move(adopted);
+    }
+  }
+  auto result = pipeline_->Process(*state.frame, tick.now);
   state.perception_status = result.status();
   if (!result.ok()) return;
   auto frame = std::make_shared<const nav::perception::PerceptionFrame>(std::move(result).value());

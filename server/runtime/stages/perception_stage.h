@@ -14,6 +14,9 @@ namespace autochair::server {
 // runs before this stage, and without a map pose nothing is inserted). A frame the pipeline refuses
 // leaves the last result in place to age: consumers check its stamp, so missing data reads as
 // stale, never as "no obstacles"; the refusal's reason is kept in the state.
+// The rays are made for the configured camera model; frames from a device with its own
+// calibration (an OpenNI2 camera reports its field of view, a recording its camera.json) make
+// the stage rebuild them for that calibration, once per change.
 class PerceptionStage final : public Stage {
  public:
   PerceptionStage(const nav::perception::PerceptionOptions& options,
@@ -26,7 +29,9 @@ class PerceptionStage final : public Stage {
   void ForgetVacated(RuntimeState& state);
   void PublishMemory(RuntimeState& state, nav::Time stamp);
 
-  nav::perception::PerceptionPipeline pipeline_;
+  nav::perception::PerceptionOptions options_;
+  nav::CameraMount mount_;
+  std::unique_ptr<nav::perception::PerceptionPipeline> pipeline_;
   nav::perception::ObstacleMemory memory_;
   Eigen::Vector3f sensor_origin_base_;
   PoseHistory poses_;  // map_T_base by stamp
