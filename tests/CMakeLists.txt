@@ -51,6 +51,7 @@ autochair_gtest(server_tests unit
   server/config/options_json_test.cc
   server/http/request_handler_test.cc
   server/runtime/async_sim_camera_test.cc
+  server/runtime/door_mission_test.cc
   server/runtime/lockstep_runner_test.cc
   server/runtime/perception_stage_test.cc
   server/runtime/realtime_runner_test.cc

@@ -9,13 +9,15 @@ namespace autochair::nav::doors {
 
 std::vector<Pose2> DoorPath(const Pose2& start, const Eigen::Vector2d& centre,
                             const Eigen::Vector2d& axis, const DoorPathOptions& options,
-                            const std::optional<Eigen::Vector2d>& square) {
+                            const std::optional<Eigen::Vector2d>& square,
+                            const std::function<bool(const Eigen::Vector2d&)>& can_turn) {
   const Eigen::Vector2d a = axis.normalized();
   DoorPathOptions o = options;
   if (square && square->norm() > 1e-9) {
     const double stretch = 1.0 / std::max(std::abs(a.dot(square->normalized())), 0.5);
     o.approach_m *= stretch;
     o.min_approach_m *= stretch;
+    o.max_approach_m *= stretch;
     o.exit_m *= stretch;
   }
   const double yaw = std::atan2(a.y(), a.x());
@@ -31,7 +33,15 @@ std::vector<Pose2> DoorPath(const Pose2& start, const Eigen::Vector2d& centre,
   } else if (!on_line) {
     // The run starts approach_m before the opening, or where the chair is when nearer (then it
     // steps sideways onto the line), never closer than min_approach_m.
-    const double run = std::max(o.min_approach_m, std::min(o.approach_m, -along));
+    double run = std::max(o.min_approach_m, std::min(o.approach_m, -along));
+    if (can_turn) {
+      for (double r = run; r <= std::max(run, o.max_approach_m) + 1e-9; r += kRunStep) {
+        if (can_turn(centre - r * a)) {
+          run = r;
+          break;
+        }
+      }
+    }
     corners.push_back(centre - run * a);
   }
   if (along <= -o.commit_m) {

@@ -123,6 +123,13 @@ DoorTrialResult RunDoorTrial(const server::Config& base, const std::string& worl
   r.time_s = nav::ToSeconds(clock.Now() - start);
   const auto& status = runtime.state().nav.door;
   r.contact = !sim.contacts().empty();
+  for (const auto& c : sim.contacts()) {
+    char line[96];
+    std::snprintf(line, sizeof line,
+                  "contact at (%.2f %.2f), chair at (%.2f %.2f %.2f): ", c.point.x(), c.point.y(),
+                  sim.true_pose().x(), sim.true_pose().y(), sim.true_pose().yaw());
+    r.log.push_back(line + c.what);
+  }
   bool across = true;
   for (const Eigen::Vector2d& corner :
        hw::sim::Corners(hw::sim::FootprintRect(sim.true_pose(), sim.chair()))) {

@@ -4,7 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 
+#include "nav/core/angle.h"
+#include "nav/costmap/footprint.h"
 #include "nav/doors/door_selection.h"
 
 namespace autochair::server {
@@ -12,6 +16,12 @@ namespace {
 
 // The chair counts as passing once its centre is this near the opening's line, m.
 constexpr double kPassingAlong = 0.3;
+// "Straight ahead" for the wall the chair may be too near to see a door in, rad.
+constexpr double kAheadRad = 0.2;
+// Kept clear around the circle a turn on the spot sweeps, m.
+constexpr double kTurnMarginM = 0.05;
+// A look to one side ends this near its heading, rad.
+constexpr double kSweepDoneRad = 0.05;
 // Beyond an accepted detection's width gate, a narrower opening than the chair plus this is
 // refused, m.
 constexpr double kWidthMargin = 0.05;
@@ -34,6 +44,11 @@ void DoorMission::Start(nav::Time now) {
   estimate_.Clear();
   too_narrow_.clear();
   search_start_.reset();
+  ahead_m_ = std::numeric_limits<double>::infinity();
+  backing_ = false;
+  backed_up_ = false;
+  sweep_yaw_.reset();
+  sweep_step_ = 0;
   passing_reported_ = false;
   status_ = DoorStatus{};
   status_.phase = "searching";
@@ -48,6 +63,14 @@ void DoorMission::Stop() {
 void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
                           const nav::Pose2& map_T_base) {
   if (!active()) return;
+  ahead_m_ = std::numeric_limits<double>::infinity();
+  const nav::perception::LaserScan& scan = frame.scan;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double angle = std::remainder(scan.angle_min + i * scan.angle_increment, 2 * M_PI);
+    if (std::abs(angle) <= kAheadRad && std::isfinite(scan.ranges[i])) {
+      ahead_m_ = std::min(ahead_m_, static_cast<double>(scan.ranges[i]));
+    }
+  }
   if (last_detect_ &&
       nav::ToSeconds(frame.stamp - *last_detect_) < 1.0 / options_.detect_hz - 1e-6) {
     return;
@@ -78,7 +101,10 @@ void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
   if (!estimate_.valid()) {
     auto ahead = nav::doors::PickDoor(doors, Eigen::Vector2f::Zero(), 0.0f,
                                       static_cast<float>(options_.max_bearing_rad));
-    if (!ahead.ok() || ahead->centre.norm() > options_.max_range_m) return;
+    if (!ahead.ok() || ahead->centre.norm() > options_.max_range_m ||
+        ahead->confidence < options_.min_confidence) {
+      return;
+    }
     doors = {*ahead};
   }
   for (const nav::doors::Door& d : doors) {
@@ -112,6 +138,19 @@ void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
   }
 }
 
+double DoorMission::SweepRate(const nav::Pose2& pose) {
+  // A door beside the heading (a start 30 degrees off) has an edge outside the camera's view:
+  // look left, then right, then back, each turn_rate slowly enough for the detector to see.
+  const double targets[] = {options_.sweep_rad, -options_.sweep_rad, 0.0};
+  if (!sweep_yaw_) sweep_yaw_ = pose.yaw();
+  while (sweep_step_ < 3) {
+    const double error = nav::NormalizeAngle(*sweep_yaw_ + targets[sweep_step_] - pose.yaw());
+    if (std::abs(error) > kSweepDoneRad) return std::copysign(options_.sweep_speed, error);
+    ++sweep_step_;
+  }
+  return 0.0;
+}
+
 void DoorMission::Fail(Step& step, nav::Time now, const std::string& code,
                        const std::string& message) {
   phase_ = Phase::kDone;
@@ -123,16 +162,28 @@ void DoorMission::Fail(Step& step, nav::Time now, const std::string& code,
 
 DoorMission::Step DoorMission::Tick(nav::Time now, const std::optional<nav::Pose2>& pose,
                                     nav::executive::MissionState navigator,
-                                    const nav::Status& navigator_failure) {
+                                    const nav::Status& navigator_failure,
+                                    const nav::costmap::Costmap* local) {
   using nav::executive::MissionState;
   Step step;
   if (phase_ == Phase::kSearching) {
     if (pose && !search_start_) search_start_ = *pose;
     if (!estimate_.valid() && pose && search_start_ &&
         nav::ToSeconds(now - started_) > options_.look_s) {
-      // Back up slowly (straight, through the safety gate) until back_up_m, then stand.
+      // Back up slowly (straight, through the safety gate), only while too near the wall ahead
+      // and at most back_up_m, then stand.
       const double backed = (search_start_->translation() - pose->translation()).norm();
-      step.twist = nav::Twist{backed < options_.back_up_m ? -options_.back_up_speed : 0.0, 0.0};
+      if (!backing_ && !backed_up_ && ahead_m_ < options_.back_up_within_m) backing_ = true;
+      if (backing_ && (backed >= options_.back_up_m || ahead_m_ >= options_.back_up_until_m)) {
+        backing_ = false;
+        backed_up_ = true;  // once per mission
+      }
+      step.twist = nav::Twist{backing_ ? -options_.back_up_speed : 0.0, 0.0};
+      // Looking to the sides turns on the spot, where the camera does not look: only where the
+      // whole circle it sweeps is known free (the map, or what was seen on the way there).
+      if (!backing_ && local != nullptr && CanTurnAt(*local, pose->translation(), true)) {
+        step.twist->angular = SweepRate(*pose);
+      }
     }
     if (estimate_.valid() && pose) {
       const double ahead = (estimate_.centre() - pose->translation()).dot(axis_);
@@ -152,8 +203,9 @@ DoorMission::Step DoorMission::Tick(nav::Time now, const std::optional<nav::Pose
       status_.phase = "aligning";
       step.events.push_back(
           {now, navigator, "door_aligning", "Lining up with the door to go straight through."});
-    } else if (nav::ToSeconds(now - started_) >
-               options_.search_s + options_.back_up_m / options_.back_up_speed) {
+    } else if (nav::ToSeconds(now - started_) > options_.search_s +
+                                                    options_.back_up_m / options_.back_up_speed +
+                                                    4 * options_.sweep_rad / options_.sweep_speed) {
       step.twist = nav::Twist{};
       if (!too_narrow_.empty()) {
         Fail(step, now, "door_too_narrow", "The opening ahead is too narrow for this chair.");
@@ -209,10 +261,38 @@ void DoorMission::ClearEdgeNoise(nav::costmap::Costmap& map) const {
   }
 }
 
-std::vector<nav::Pose2> DoorMission::Path(const nav::Pose2& start) const {
+bool DoorMission::CanTurnAt(const nav::costmap::Costmap& local, const Eigen::Vector2d& at,
+                            bool unknown_blocks) const {
+  // Turning on the spot sweeps the circle through the footprint's corners: nothing seen in it,
+  // and with `unknown_blocks` nothing unseen either.
+  const double radius =
+      nav::costmap::Footprint::FromChair(chair_).CircumscribedRadius() + kTurnMarginM;
+  const Eigen::Vector2d r(radius, radius);
+  const nav::CellIndex lo = local.WorldToCellUnchecked(at - r);
+  const nav::CellIndex hi = local.WorldToCellUnchecked(at + r);
+  for (int y = lo.y; y <= hi.y; ++y) {
+    for (int x = lo.x; x <= hi.x; ++x) {
+      const nav::CellIndex c{x, y};
+      const nav::costmap::Cost cost = local.ValueOr(c);
+      const bool blocks = cost == nav::costmap::kLethalCost ||
+                          (unknown_blocks && cost == nav::costmap::kNoInformation);
+      if (blocks && (local.CellCenter(c) - at).norm() <= radius) return false;
+    }
+  }
+  return true;
+}
+
+std::vector<nav::Pose2> DoorMission::Path(const nav::Pose2& start,
+                                          const nav::costmap::Costmap* local) const {
   const Eigen::Vector2d along = estimate_.right() - estimate_.left();
+  std::function<bool(const Eigen::Vector2d&)> can_turn;
+  if (local != nullptr) {
+    // What was never seen counts as free for a run start ahead (the controller checks the turn
+    // again when it gets there, with what it has seen by then).
+    can_turn = [this, local](const Eigen::Vector2d& at) { return CanTurnAt(*local, at, false); };
+  }
   return nav::doors::DoorPath(start, estimate_.centre(), axis_, options_.path,
-                              Eigen::Vector2d(-along.y(), along.x()));
+                              Eigen::Vector2d(-along.y(), along.x()), can_turn);
 }
 
 }  // namespace autochair::server

@@ -42,7 +42,7 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
     // Through a door: the straight runs the door mission measured, map or no map.
     if (door && door->active() && door->has_door()) {
       ++plans;
-      return {nav::Status::Ok(), door->Path(start), false};
+      return {nav::Status::Ok(), door->Path(start, local), false};
     }
     if (!has_map) {
       return {nav::Status::Error("no_map", "No map is loaded, so there is no route to plan"),
@@ -63,6 +63,7 @@ class NavStage::Planner final : public nav::executive::PlannerPort {
   bool has_map = false;
   const nav::costmap::Costmap* static_map = nullptr;  // the map alone, inflated
   const DoorMission* door = nullptr;                  // plans through its door while it drives
+  const nav::costmap::Costmap* local = nullptr;       // this tick's local costmap, for the door
   double plan_ms = 0.0;
   std::int64_t plans = 0;
 
@@ -303,9 +304,11 @@ void NavStage::Step(const TickContext& tick, RuntimeState& state) {
     local_map = &door_costmap_;
   }
   follower_->costmap = local_map;
+  planner_->local = local_map;
   follower_->pose_stamp =
       state.map_T_base ? std::optional<nav::Time>(state.map_T_base->stamp) : std::nullopt;
-  DoorMission::Step door = door_.Tick(tick.now, pose, navigator_.state(), navigator_.failure());
+  DoorMission::Step door =
+      door_.Tick(tick.now, pose, navigator_.state(), navigator_.failure(), local_map);
   if (door.start) {
     if (nav::Status s = navigator_.Start({*door.start}, tick.now); !s.ok()) {
       door.events.push_back({tick.now, navigator_.state(), s.code(), s.message()});

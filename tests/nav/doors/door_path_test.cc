@@ -48,6 +48,40 @@ TEST(DoorPathTest, NearTheDoorAndBesideItStepsOntoTheLineFirst) {
   EXPECT_TRUE(reached_line);
 }
 
+// A leaf standing out on the approach side beside the usual run start: the run starts where the
+// chair can turn onto it, and only as much farther back as that needs.
+TEST(DoorPathTest, TheRunStartsWhereTheChairCanTurnOntoIt) {
+  const DoorPathOptions o;
+  const Eigen::Vector2d leaf_end(-0.45, -0.9);  // a 0.9 m leaf hinged at the left edge
+  const double turn_radius = 0.68;              // the chair's corners, plus a margin
+  const auto can_turn = [&](const Eigen::Vector2d& at) {
+    return (at - leaf_end).norm() > turn_radius;
+  };
+  const auto path = DoorPath(Pose2(0.4, -2.5, M_PI / 2), kCentre, kAxis, o, std::nullopt, can_turn);
+  // The first pose on the axis is the run start: free to turn, and the nearest such on the grid
+  // of kRunStep steps from approach_m.
+  const Pose2* run_start = nullptr;
+  for (const Pose2& p : path) {
+    if (std::abs(p.x()) < 1e-6) {
+      run_start = &p;
+      break;
+    }
+  }
+  ASSERT_NE(run_start, nullptr);
+  EXPECT_TRUE(can_turn(run_start->translation()));
+  EXPECT_LT(run_start->y(), -o.approach_m);
+  EXPECT_FALSE(can_turn(run_start->translation() + Eigen::Vector2d(0, kRunStep)));
+  ExpectStraightRun(path, run_start->y());
+  // Without the leaf it is the usual one.
+  const auto free = DoorPath(Pose2(0.4, -2.5, M_PI / 2), kCentre, kAxis, o, std::nullopt,
+                             [](const Eigen::Vector2d&) { return true; });
+  EXPECT_EQ(free, DoorPath(Pose2(0.4, -2.5, M_PI / 2), kCentre, kAxis, o));
+  // Nowhere to turn within max_approach_m: the usual one too (the controller then says why).
+  const auto nowhere = DoorPath(Pose2(0.4, -2.5, M_PI / 2), kCentre, kAxis, o, std::nullopt,
+                                [](const Eigen::Vector2d&) { return false; });
+  EXPECT_EQ(nowhere, free);
+}
+
 // Replanned once the chair is in the frame or past it, off the line: straight on to the exit
 // from where it is, never back to the run's start (that would turn it round in the doorway).
 TEST(DoorPathTest, InTheFrameOrPastItItGoesStraightOnToTheExit) {
