@@ -16,8 +16,11 @@ namespace {
 
 // The chair counts as passing once its centre is this near the opening's line, m.
 constexpr double kPassingAlong = 0.3;
-// "Straight ahead" for the wall the chair may be too near to see a door in, rad.
-constexpr double kAheadRad = 0.2;
+// The camera's view in the scan, either side of ahead, rad (70 degrees wide).
+constexpr double kViewRad = 0.61;
+// A view mostly (over kOpenFraction of it) clear beyond kOpenM looks through an opening, m.
+constexpr double kOpenM = 2.5;
+constexpr double kOpenFraction = 0.6;
 // Kept clear around the circle a turn on the spot sweeps, m.
 constexpr double kTurnMarginM = 0.05;
 // A look to one side ends this near its heading, rad.
@@ -63,14 +66,20 @@ void DoorMission::Stop() {
 void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
                           const nav::Pose2& map_T_base) {
   if (!active()) return;
+  // How near the wall ahead is: the nearest obstacle in the camera's view, or 0 when most of
+  // the view looks through an opening (a wide door seen from 1 m fills it).
   ahead_m_ = std::numeric_limits<double>::infinity();
+  int seen = 0, open = 0;
   const nav::perception::LaserScan& scan = frame.scan;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double angle = std::remainder(scan.angle_min + i * scan.angle_increment, 2 * M_PI);
-    if (std::abs(angle) <= kAheadRad && std::isfinite(scan.ranges[i])) {
-      ahead_m_ = std::min(ahead_m_, static_cast<double>(scan.ranges[i]));
-    }
+    const float r = scan.ranges[i];
+    if (std::abs(angle) > kViewRad || std::isnan(r)) continue;
+    ++seen;
+    if (r > kOpenM) ++open;
+    if (std::isfinite(r)) ahead_m_ = std::min(ahead_m_, static_cast<double>(r));
   }
+  if (seen > 0 && open > kOpenFraction * seen) ahead_m_ = 0.0;
   if (last_detect_ &&
       nav::ToSeconds(frame.stamp - *last_detect_) < 1.0 / options_.detect_hz - 1e-6) {
     return;

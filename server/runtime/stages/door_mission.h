@@ -38,8 +38,9 @@ struct DoorMissionOptions {
   // camera (70 degrees wide, 0.3 m ahead of the axle) sees the widest door (detector.max_width,
   // 2 m) with wall beside both edges from about 2.2 m: from a 1 m start that is 1.2 m back.
   // Backing up is blind (the camera looks forward, and without a map nothing behind the chair
-  // is known), so it is only for that case: the chair backs up only when the wall ahead is
-  // nearer than back_up_within_m, and stops once it is back_up_until_m away.
+  // is known), so it is only for that case: the chair backs up only when the wall ahead (the
+  // nearest obstacle in view, or an opening filling most of the view) is nearer than
+  // back_up_within_m, and stops once it is back_up_until_m away.
   double look_s = 1.2;
   double back_up_m = 1.2;
   double back_up_speed = 0.15;    // m/s

@@ -51,21 +51,24 @@ TEST(DoorMissionTest, BacksUpOnlyWhenTooNearTheWallAhead) {
   // Standing still while it looks, then backing up slowly.
   EXPECT_EQ(near.front().linear, 0.0);
   EXPECT_NEAR(near.back().linear, -o.back_up_speed, 1e-9);
-  // Far from the wall ahead it does not back up blind.
-  for (const nav::Twist& t : Look(mission, 3.0f, Local(nav::costmap::kNoInformation), 6.0)) {
+  // Far from the wall ahead it does not back up blind...
+  for (const nav::Twist& t : Look(mission, 2.0f, Local(nav::costmap::kNoInformation), 6.0)) {
     EXPECT_EQ(t.linear, 0.0);
   }
+  // ... but it does when most of the view looks through an opening (a wide door at 1 m).
+  EXPECT_NEAR(Look(mission, 4.0f, Local(nav::costmap::kNoInformation), 3.0).back().linear,
+              -o.back_up_speed, 1e-9);
 }
 
 TEST(DoorMissionTest, LooksToTheSidesOnlyWhereTheTurnIsKnownFree) {
   const DoorMissionOptions o;
   DoorMission mission(o, nav::ChairModel{});
   // Nothing known around the chair (no map, nothing seen beside it): it never turns.
-  for (const nav::Twist& t : Look(mission, 3.0f, Local(nav::costmap::kNoInformation), 6.0)) {
+  for (const nav::Twist& t : Look(mission, 2.0f, Local(nav::costmap::kNoInformation), 6.0)) {
     EXPECT_EQ(t.angular, 0.0);
   }
   // Known free all round: it turns left first, then right.
-  const auto turns = Look(mission, 3.0f, Local(nav::costmap::kFreeCost), 4.0);
+  const auto turns = Look(mission, 2.0f, Local(nav::costmap::kFreeCost), 4.0);
   double first = 0.0;
   for (const nav::Twist& t : turns) {
     if (t.angular != 0.0) {
@@ -85,7 +88,7 @@ TEST(DoorMissionTest, WithoutADoorItGivesUpAndSaysWhy) {
   bool failed = false;
   for (int k = 1; k <= 400 && !failed; ++k) {
     const nav::Time now = nav::TimeFromSeconds(0.1 * k);
-    mission.OnFrame(Frame(now, 3.0f), pose);
+    mission.OnFrame(Frame(now, 2.0f), pose);
     for (const auto& e : mission.Tick(now, pose, MissionState::kIdle, {}, &local).events) {
       if (e.code == "door_lost") failed = true;
     }
