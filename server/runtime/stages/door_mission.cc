@@ -18,8 +18,8 @@ namespace {
 constexpr double kPassingAlong = 0.3;
 // The camera's view in the scan, either side of ahead, rad (70 degrees wide).
 constexpr double kViewRad = 0.61;
-// A view mostly (over kOpenFraction of it) clear beyond kOpenM looks through an opening, m.
-constexpr double kOpenM = 2.5;
+// A view mostly (over kOpenFraction of it) clear as far as the scan reaches looks through an
+// opening (a wall even 3 m away is not clear).
 constexpr double kOpenFraction = 0.6;
 // Kept clear around the circle a turn on the spot sweeps, m.
 constexpr double kTurnMarginM = 0.05;
@@ -76,7 +76,7 @@ void DoorMission::OnFrame(const nav::perception::PerceptionFrame& frame,
     const float r = scan.ranges[i];
     if (std::abs(angle) > kViewRad || std::isnan(r)) continue;
     ++seen;
-    if (r > kOpenM) ++open;
+    if (std::isinf(r)) ++open;  // clear as far as the scan reaches
     if (std::isfinite(r)) ahead_m_ = std::min(ahead_m_, static_cast<double>(r));
   }
   if (seen > 0 && open > kOpenFraction * seen) ahead_m_ = 0.0;

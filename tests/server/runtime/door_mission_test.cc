@@ -56,8 +56,15 @@ TEST(DoorMissionTest, BacksUpOnlyWhenTooNearTheWallAhead) {
     EXPECT_EQ(t.linear, 0.0);
   }
   // ... but it does when most of the view looks through an opening (a wide door at 1 m).
-  EXPECT_NEAR(Look(mission, 4.0f, Local(nav::costmap::kNoInformation), 3.0).back().linear,
-              -o.back_up_speed, 1e-9);
+  EXPECT_NEAR(
+      Look(mission, nav::perception::LaserScan::kClear, Local(nav::costmap::kNoInformation), 3.0)
+          .back()
+          .linear,
+      -o.back_up_speed, 1e-9);
+  // A wall 3 m away is not an opening.
+  for (const nav::Twist& t : Look(mission, 3.0f, Local(nav::costmap::kNoInformation), 6.0)) {
+    EXPECT_EQ(t.linear, 0.0);
+  }
 }
 
 TEST(DoorMissionTest, LooksToTheSidesOnlyWhereTheTurnIsKnownFree) {
