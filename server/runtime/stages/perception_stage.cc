@@ -14,8 +14,7 @@ PerceptionStage::PerceptionStage(const nav::perception::PerceptionOptions& optio
                                  const nav::perception::ObstacleMemoryOptions& memory,
                                  const nav::CameraIntrinsics& intrinsics,
                                  const nav::CameraMount& mount)
-    : options_(options),
-      mount_(mount),
+    : mount_(mount),
       pipeline_(std::make_unique<nav::perception::PerceptionPipeline>(options, intrinsics, mount)),
       memory_(memory),
       sensor_origin_base_(mount.base_T_camera().translation().cast<float>()),
@@ -30,7 +29,7 @@ void PerceptionStage::Step(const TickContext& tick, RuntimeState& state) {
     // A device with its own calibration: rays for it, unless it is unusable (the old pipeline
     // then refuses the frame with the reason).
     auto adopted = std::make_unique<nav::perception::PerceptionPipeline>(
-        options_, state.frame->intrinsics, mount_);
+        pipeline_->options(), state.frame->intrinsics, mount_);
     if (adopted->status().ok()) {
       const nav::CameraIntrinsics& k = state.frame->intrinsics;
       LOG_INFO("perception") << "camera calibration " << k.width << "x" << k.height << " fx "

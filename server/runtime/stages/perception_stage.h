@@ -29,8 +29,7 @@ class PerceptionStage final : public Stage {
   void ForgetVacated(RuntimeState& state);
   void PublishMemory(RuntimeState& state, nav::Time stamp);
 
-  nav::perception::PerceptionOptions options_;
-  nav::CameraMount mount_;
+  nav::CameraMount mount_;  // for rays made anew (the options are the pipeline's)
   std::unique_ptr<nav::perception::PerceptionPipeline> pipeline_;
   nav::perception::ObstacleMemory memory_;
   Eigen::Vector3f sensor_origin_base_;
