@@ -30,6 +30,7 @@ add_subdirectory(nav)
 add_subdirectory(hw)
 add_subdirectory(maps)
 add_subdirectory(server)
+include(cmake/Packaging.cmake)  # install rules and the .deb (cpack -G DEB)
 
 if(AUTOCHAIR_BUILD_TESTS)
   enable_testing()

@@ -13,6 +13,8 @@ find_package(PNG REQUIRED)           # map images and stored map versions (maps/
 find_package(OpenSSL REQUIRED)       # token hashing and random tokens (maps/accounts)
 find_package(ZLIB REQUIRED)          # gzip-compressed CARMEN logs (nav/slam)
 find_package(PkgConfig REQUIRED)
+# sd_notify(3): readiness, watchdog and stopping for the systemd unit (server/app/service_notifier).
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 if(AUTOCHAIR_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

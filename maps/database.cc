@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include "maps/sqlite_statement.h"
+
 namespace autochair::maps {
 
 Database::~Database() {
@@ -48,9 +50,11 @@ nav::Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
 nav::Status Database::Exec(const std::string& sql, const std::string& what) {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string message = err ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
-    return nav::Status::Error("storage_error", path_ + ": cannot " + what + ": " + message);
+    nav::Status s = StorageError(db_, what);
+    // A full or read-only disk already names the file; other errors get it in front.
+    if (s.code() != "storage_error") return s;
+    return nav::Status::Error("storage_error", path_ + ": " + s.message());
   }
   return nav::Status::Ok();
 }

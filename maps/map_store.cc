@@ -164,13 +164,18 @@ Status ValidateZone(const ZoneRecord& z) {
 Result<MapInfo> MapStore::CreateMap(const std::string& name, const std::string& actor) {
   if (Status s = ValidateName(name, "name"); !s.ok()) return s;
   Lock lock(db_.mutex());
+  return CreateMapLocked(name, actor);
+}
+
+Result<MapInfo> MapStore::CreateMapLocked(const std::string& name, const std::string& actor) {
+  const std::string now = NowUtc();
   Statement ins(db_.handle(), "INSERT INTO maps (name, created_utc, created_by) VALUES (?, ?, ?)",
                 "create map");
-  ins.Bind(1, name).Bind(2, NowUtc()).Bind(3, actor);
+  ins.Bind(1, name).Bind(2, now).Bind(3, actor);
   if (!ins.Exec().ok()) return Unique(ins, "a map named \"" + name + "\"");
   const std::int64_t id = sqlite3_last_insert_rowid(db_.handle());
   (void)AuditLocked(actor, "map.create", nlohmann::json{{"map", id}, {"name", name}}.dump());
-  return MapInfo{id, name, NowUtc(), actor, 0, std::nullopt};
+  return MapInfo{id, name, now, actor, 0, std::nullopt};
 }
 
 Result<std::vector<MapInfo>> MapStore::ListMaps() const {
@@ -217,6 +222,40 @@ Result<MapVersionInfo> MapStore::AddVersion(std::int64_t map_id, const nav::Grid
   if (!png.ok()) return png.status();
   Lock lock(db_.mutex());
   return AddVersionLocked(map_id, grid, *png, source, author, parent_id, note);
+}
+
+Result<MapVersionInfo> MapStore::ImportVersion(const std::string& name, const nav::Grid& grid,
+                                               const std::string& author, const std::string& note) {
+  if (Status s = ValidateName(name, "name"); !s.ok()) return s;
+  if (Status s = ValidateGrid(grid); !s.ok()) return s;
+  auto png = EncodeGridPng(grid);
+  if (!png.ok()) return png.status();
+  Lock lock(db_.mutex());
+  if (Status s = db_.Exec("BEGIN IMMEDIATE", "begin importing a map"); !s.ok()) return s;
+  auto version = [&]() -> Result<MapVersionInfo> {
+    Statement find(db_.handle(), "SELECT id FROM maps WHERE name = ?", "read map");
+    find.Bind(1, name);
+    std::int64_t map_id = 0;
+    if (find.Step()) {
+      map_id = find.Int(0);
+    } else if (!find.status().ok()) {
+      return find.status();
+    } else {
+      auto created = CreateMapLocked(name, author);
+      if (!created.ok()) return created.status();
+      map_id = created->id;
+    }
+    return AddVersionLocked(map_id, grid, *png, "import", author, std::nullopt, note);
+  }();
+  if (!version.ok()) {
+    (void)db_.Exec("ROLLBACK", "roll back the import");
+    return version.status();
+  }
+  if (Status s = db_.Exec("COMMIT", "commit the import"); !s.ok()) {
+    (void)db_.Exec("ROLLBACK", "roll back the import");
+    return s;
+  }
+  return version;
 }
 
 Status MapStore::MapExistsLocked(std::int64_t map_id) const {

@@ -15,7 +15,8 @@ namespace autochair::maps {
 
 // Error codes of the stores (the HTTP edge maps them): not_found, already_exists (a unique
 // name), conflict (the operation does not fit the current state), invalid_argument (a bad
-// value), storage_error (SQLite failed).
+// value), storage_full and storage_read_only (the data folder's disk is full or cannot be
+// written; the message names the database file), storage_error (SQLite failed otherwise).
 
 struct MapInfo {
   std::int64_t id = 0;
@@ -123,6 +124,11 @@ class MapStore {
                                          const std::string& source, const std::string& author,
                                          std::optional<std::int64_t> parent_id,
                                          const std::string& note);
+  // Stores an imported grid as the next version of the map named `name`, creating the map
+  // when there is none, in one transaction: a failure (or a crash) leaves neither a new map
+  // nor a version, and two imports of a new name cannot both try to create it.
+  nav::Result<MapVersionInfo> ImportVersion(const std::string& name, const nav::Grid& grid,
+                                            const std::string& author, const std::string& note);
   nav::Result<std::vector<MapVersionInfo>> ListVersions(std::int64_t map_id) const;
   nav::Result<MapVersionInfo> GetVersion(std::int64_t map_id, std::int64_t version_id) const;
   nav::Result<nav::Grid> LoadGrid(std::int64_t version_id) const;
@@ -171,6 +177,7 @@ class MapStore {
   nav::Status AuditLocked(const std::string& actor, const std::string& action,
                           const std::string& detail_json);
   nav::Result<MapVersionInfo> GetVersionLocked(std::int64_t version_id) const;
+  nav::Result<MapInfo> CreateMapLocked(const std::string& name, const std::string& actor);
   // The operations themselves, with the database mutex held (and checks done by the caller).
   nav::Status MapExistsLocked(std::int64_t map_id) const;
   nav::Result<MapVersionInfo> AddVersionLocked(std::int64_t map_id, const nav::Grid& grid,

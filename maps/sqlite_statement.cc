@@ -1,5 +1,6 @@
 #include "maps/sqlite_statement.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -17,7 +18,7 @@ void Statement::Fail() {
   if (!status_.ok()) return;
   const int code = sqlite3_extended_errcode(db_);
   constraint_ = (code & 0xff) == SQLITE_CONSTRAINT;
-  status_ = nav::Status::Error("storage_error", "cannot " + what_ + ": " + sqlite3_errmsg(db_));
+  status_ = StorageError(db_, what_);
 }
 
 Statement& Statement::Bind(int i, std::int64_t v) {
@@ -79,6 +80,47 @@ std::string Statement::Blob(int col) const {
   const void* p = sqlite3_column_blob(stmt_, col);
   const int n = sqlite3_column_bytes(stmt_, col);
   return p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(n)) : std::string();
+}
+
+namespace {
+
+// The OS error behind the last failed I/O: the WAL's (or rollback journal's) own record, then
+// the database file's, then SQLite's. sqlite3_system_errno alone is not enough: it reads errno
+// after SQLite has made other calls (unlocking), so it has often been overwritten.
+int LastIoErrno(sqlite3* db) {
+  int e = 0;
+  sqlite3_file* journal = nullptr;
+  if (sqlite3_file_control(db, "main", SQLITE_FCNTL_JOURNAL_POINTER, &journal) == SQLITE_OK &&
+      journal && journal->pMethods &&
+      journal->pMethods->xFileControl(journal, SQLITE_FCNTL_LAST_ERRNO, &e) == SQLITE_OK && e) {
+    return e;
+  }
+  if (sqlite3_file_control(db, "main", SQLITE_FCNTL_LAST_ERRNO, &e) == SQLITE_OK && e) return e;
+  return sqlite3_system_errno(db);
+}
+
+}  // namespace
+
+nav::Status StorageError(sqlite3* db, const std::string& what) {
+  const int code = sqlite3_extended_errcode(db);
+  const std::string message = sqlite3_errmsg(db);
+  const char* file = sqlite3_db_filename(db, "main");
+  const std::string where = file && *file ? file : "the database";
+  // The OS error counts only for I/O failures: after any other error it may be stale.
+  const int primary = code & 0xff;
+  const bool io = primary == SQLITE_IOERR || primary == SQLITE_CANTOPEN;
+  const int os_errno = io ? LastIoErrno(db) : 0;
+  if (primary == SQLITE_FULL || os_errno == ENOSPC || os_errno == EDQUOT || os_errno == EFBIG) {
+    return nav::Status::Error(
+        "storage_full",
+        "disk full: cannot " + what + ": no space left for '" + where + "' (" + message + ")");
+  }
+  if (primary == SQLITE_READONLY || os_errno == EROFS || os_errno == EACCES || os_errno == EPERM) {
+    return nav::Status::Error("storage_read_only", "data folder is read-only: cannot " + what +
+                                                       ": '" + where + "' cannot be written (" +
+                                                       message + ")");
+  }
+  return nav::Status::Error("storage_error", "cannot " + what + ": " + message);
 }
 
 std::string NowUtc() {

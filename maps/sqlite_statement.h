@@ -60,6 +60,16 @@ class Statement {
   bool constraint_ = false;
 };
 
+// The last failure on `db` as a typed error that says what and where:
+//   storage_full       "disk full: cannot <what>: no space left for '<db file>' (...)": SQLite's
+//                      SQLITE_FULL, or a write that failed with ENOSPC, EDQUOT or EFBIG (the
+//                      file size limit);
+//   storage_read_only  "data folder is read-only: cannot <what>: '<db file>' cannot be written
+//                      (...)": SQLITE_READONLY, or a write or open that failed with EROFS,
+//                      EACCES or EPERM;
+//   storage_error      "cannot <what>: <SQLite's message>" for anything else.
+nav::Status StorageError(sqlite3* db, const std::string& what);
+
 // Current UTC time as ISO 8601 with milliseconds ("2024-05-01T12:00:00.123Z").
 std::string NowUtc();
 

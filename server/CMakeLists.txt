@@ -21,6 +21,7 @@ add_library(server_core STATIC
   app/calibrate_camera.cc
   app/data_dir.cc
   app/doctor.cc
+  app/service_notifier.cc
   config/config.cc
   config/options_json.cc
   http/http_listener.cc
@@ -28,6 +29,7 @@ add_library(server_core STATIC
   http/http_types.cc
   http/request_handler.cc
   http/static_site.cc
+  http/tls_context.cc
   runtime/lockstep_runner.cc
   runtime/realtime_runner.cc
   runtime/pose_history.cc
@@ -48,7 +50,11 @@ target_link_libraries(server_core PUBLIC
   nav_core maps hw_sim hw_driver hw_replay hw_openni2 hw_serial hw_rnet nav_perception nav_perception_memory
   nav_perception_calibration
   nav_costmap nav_planning nav_control nav_safety nav_executive nav_doors
-  nlohmann_json::nlohmann_json Boost::headers Boost::program_options Threads::Threads)
+  nlohmann_json::nlohmann_json Boost::headers Boost::program_options Threads::Threads
+  PkgConfig::SYSTEMD)
+
+# HTTPS/WSS (server/http/tls_context.cc, http_session.cc).
+target_link_libraries(server_core PUBLIC OpenSSL::SSL)
 
 add_executable(autochaird app/main.cc)
 target_link_libraries(autochaird PRIVATE server_core)

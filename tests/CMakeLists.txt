@@ -1,5 +1,6 @@
 # Tests mirror the source tree. Labels: unit (pure code), integration (real processes and
-# sockets), lint (formatting, layering). `ctest` with no label runs them all.
+# sockets), lint (formatting, layering), package (the .deb and its systemd unit, tests/deploy).
+# `ctest` with no label runs them all.
 include(GoogleTest)
 
 function(autochair_gtest name label)
@@ -50,6 +51,7 @@ autochair_gtest(server_tests unit
   server/config/config_test.cc
   server/config/options_json_test.cc
   server/http/request_handler_test.cc
+  server/http/tls_test.cc
   server/runtime/async_sim_camera_test.cc
   server/runtime/door_mission_test.cc
   server/runtime/lockstep_runner_test.cc
@@ -63,6 +65,12 @@ target_link_libraries(server_tests PRIVATE server_core)
 autochair_gtest(server_calibrate_camera_tests unit server/app/calibrate_camera_test.cc)
 target_link_libraries(server_calibrate_camera_tests PRIVATE server_core)
 
+autochair_gtest(server_service_notifier_tests unit server/app/service_notifier_test.cc)
+target_link_libraries(server_service_notifier_tests PRIVATE server_core)
+
+# The Debian package and the systemd unit (label package).
+add_subdirectory(deploy)
+
 # fake_board.cc: the serial board on a pseudo-terminal (util: openpty), to check that the
 # doctor's drive check sends nothing but neutral commands.
 autochair_gtest(server_doctor_tests unit server/app/doctor_test.cc hw/serial/fake_board.cc)
@@ -71,10 +79,14 @@ target_link_libraries(server_doctor_tests PRIVATE server_core util)
 autochair_gtest(api_tests unit
   server/api/api_handler_test.cc
   server/api/api_loopback_test.cc
+  server/api/security_test.cc
   server/api/telemetry_test.cc
   server/api/ws_hub_test.cc
 )
 target_link_libraries(api_tests PRIVATE server_core)
+
+# Durability: the real autochaird killed at random and starved of disk (label integration).
+add_subdirectory(server/durability)
 
 autochair_gtest(nav_scenario_tests integration server/runtime/nav_scenarios_test.cc)
 target_link_libraries(nav_scenario_tests PRIVATE server_core)

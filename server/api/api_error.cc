@@ -29,6 +29,10 @@ http::status HttpStatusFor(const nav::Status& status) {
       {"not_implemented", http::status::not_implemented},
       {"queue_full", http::status::service_unavailable},
       {"unavailable", http::status::service_unavailable},
+      // The data folder's disk is full, or it cannot be written: the request was fine, the
+      // server cannot store it now.
+      {"storage_full", http::status::insufficient_storage},
+      {"storage_read_only", http::status::service_unavailable},
   };
   auto it = kTable.find(status.code());
   return it == kTable.end() ? http::status::internal_server_error : it->second;

@@ -111,11 +111,22 @@ Response ApiServer::Handle(const Request& request, const ClientInfo& client) con
     return finish(ErrorResponse(
         request, nav::Status::Error("not_found", "no route for " + std::string(path))));
   }
+  // The session refuses large bodies before reading them; this covers requests that reach the
+  // handler another way (tests, fuzzing) with the same limit.
+  const std::size_t body_limit = BodyLimit(request) > 0 ? BodyLimit(request) : body_limit_;
+  if (request.body().size() > body_limit) {
+    return finish(ErrorResponse(
+        request,
+        nav::Status::Error("payload_too_large",
+                           "request body exceeds " + std::to_string(body_limit) + " bytes")));
+  }
   RouteRequest req{request, match.params, QueryOf(TargetOf(request)), Caller{}};
   std::string limit_key = "addr:" + client.address;
   if (match.route->min_role) {
     auto account = Authenticate(request, false);
     if (!account.ok()) {
+      // Refusals count against the address: a flood of bad tokens gets 429 like any other.
+      if (auto limited = RateLimited(request, limit_key)) return finish(std::move(*limited));
       Response res = ErrorResponse(request, account.status());
       res.set(http::field::www_authenticate, "Bearer realm=\"autochair\"");
       return finish(std::move(res));
@@ -131,12 +142,8 @@ Response ApiServer::Handle(const Request& request, const ClientInfo& client) con
     limit_key = "account:" + account->name;
     req.caller.account = std::move(account).value();
   }
-  double retry = 0;
-  if (path != "/readyz" && !limiter_.Allow(limit_key, std::chrono::steady_clock::now(), &retry)) {
-    Response res =
-        ErrorResponse(request, nav::Status::Error("rate_limited", "too many requests; slow down"));
-    res.set(http::field::retry_after, std::to_string(static_cast<int>(std::ceil(retry))));
-    return finish(std::move(res));
+  if (path != "/readyz") {
+    if (auto limited = RateLimited(request, limit_key)) return finish(std::move(*limited));
   }
   try {
     return finish(match.route->handler(req));
@@ -146,16 +153,27 @@ Response ApiServer::Handle(const Request& request, const ClientInfo& client) con
   }
 }
 
+std::optional<Response> ApiServer::RateLimited(const Request& request,
+                                               const std::string& key) const {
+  double retry = 0;
+  if (limiter_.Allow(key, std::chrono::steady_clock::now(), &retry)) return std::nullopt;
+  Response res =
+      ErrorResponse(request, nav::Status::Error("rate_limited", "too many requests; slow down"));
+  res.set(http::field::retry_after, std::to_string(static_cast<int>(std::ceil(retry))));
+  return res;
+}
+
 std::size_t ApiServer::BodyLimit(const Request& headers) const {
   const std::string_view path = PathOf(TargetOf(headers));
   if (path == "/api/v1/maps/import" || (path.rfind("/api/v1/maps/", 0) == 0 && path.size() > 9 &&
                                         path.substr(path.size() - 9) == "/versions")) {
     return static_cast<std::size_t>(options_.import_body_limit_mb) << 20;
   }
-  return body_limit_;
+  return 0;  // the listener's own limit (server.http.body_limit_bytes)
 }
 
-std::optional<Response> ApiServer::CheckUpgrade(const Request& request, const ClientInfo&) const {
+std::optional<Response> ApiServer::CheckUpgrade(const Request& request,
+                                                const ClientInfo& client) const {
   auto refuse = [&](const nav::Status& s) -> std::optional<Response> {
     metrics_.Add("autochair_http_requests_total",
                  {{"route", "/api/v1/ws"},
@@ -179,7 +197,15 @@ std::optional<Response> ApiServer::CheckUpgrade(const Request& request, const Cl
         "invalid_argument", std::string("the WebSocket subprotocol must be ") + kWsSubprotocol));
   }
   auto account = Authenticate(request, true);
-  if (!account.ok()) return refuse(account.status());
+  if (!account.ok()) {
+    // As for REST: refused upgrades count against the address.
+    if (auto limited = RateLimited(request, "addr:" + client.address)) {
+      metrics_.Add("autochair_http_requests_total",
+                   {{"route", "/api/v1/ws"}, {"method", "GET"}, {"status", "429"}});
+      return limited;
+    }
+    return refuse(account.status());
+  }
   if (hub_->clients() >= options_.ws_max_clients) {
     return refuse(nav::Status::Error("unavailable", "too many WebSocket clients"));
   }
@@ -188,6 +214,13 @@ std::optional<Response> ApiServer::CheckUpgrade(const Request& request, const Cl
 
 void ApiServer::TakeWebSocket(boost::beast::tcp_stream stream, Request request,
                               const ClientInfo&) const {
+  auto account = Authenticate(request, true);
+  metrics_.Add("autochair_http_requests_total",
+               {{"route", "/api/v1/ws"}, {"method", "GET"}, {"status", "101"}});
+  hub_->Accept(std::move(stream), std::move(request), account.ok() ? account->name : "");
+}
+
+void ApiServer::TakeSecureWebSocket(TlsStream stream, Request request, const ClientInfo&) const {
   auto account = Authenticate(request, true);
   metrics_.Add("autochair_http_requests_total",
                {{"route", "/api/v1/ws"}, {"method", "GET"}, {"status", "101"}});

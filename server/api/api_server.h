@@ -35,6 +35,8 @@ class ApiServer final : public RequestHandler {
                                        const ClientInfo& client) const override;
   void TakeWebSocket(boost::beast::tcp_stream stream, Request request,
                      const ClientInfo& client) const override;
+  void TakeSecureWebSocket(TlsStream stream, Request request,
+                           const ClientInfo& client) const override;
 
   // After every tick (any thread): telemetry to WebSocket clients, goal outcomes to the store.
   void OnTick(std::shared_ptr<const Snapshot> snapshot);
@@ -67,13 +69,15 @@ class ApiServer final : public RequestHandler {
   void AddRoutes();
   void TrackGoal(const Snapshot& snapshot);
   nav::Result<maps::Account> Authenticate(const Request& request, bool allow_query) const;
+  // Takes one request from the client's bucket; the 429 when it is empty.
+  std::optional<Response> RateLimited(const Request& request, const std::string& key) const;
 
   boost::asio::io_context& ioc_;
   ApiOptions options_;
   Runtime& runtime_;
   maps::MapStore& store_;
   maps::AccountStore& accounts_;
-  std::size_t body_limit_;
+  std::size_t body_limit_;  // ordinary routes' body limit, bytes (the listener's, at sockets)
   mutable MetricsRegistry metrics_;
   mutable RateLimiter limiter_;
   Router router_;

@@ -99,55 +99,45 @@ void AddMapRoutes(Router& router, const ApiServer& api) {
                 return JsonResponse(r.http, http::status::ok,
                                     v->has_value() ? ToJson(**v) : nlohmann::json(nullptr));
               }});
-  router.Add(
-      {http::verb::post, "/api/v1/maps/import", Role::kOperator,
-       "Import a ROS map_server map (YAML text and base64 PGM or PNG) as a new map or a new "
-       "version of one; runs as a job (202, then GET /api/v1/jobs/{job})",
-       "maps", "MapImport", "JobAccepted", [a](const RouteRequest& r) {
-         auto body = ParseJsonObject(r.http, {"name", "yaml", "image_base64", "note"});
-         if (!body.ok()) return ErrorResponse(r.http, body.status());
-         auto name = StringField(*body, "name");
-         auto yaml = StringField(*body, "yaml");
-         auto image = StringField(*body, "image_base64");
-         for (const auto* f : {&name, &yaml, &image}) {
-           if (!f->ok()) return ErrorResponse(r.http, f->status());
-         }
-         if (auto s = maps::ValidateName(*name, "name"); !s.ok()) return ErrorResponse(r.http, s);
-         // Cheap checks now, so a bad request is a 400 and not a failed job.
-         auto meta = maps::ParseMapServerYaml(*yaml, *name + ".yaml");
-         if (!meta.ok()) return ErrorResponse(r.http, meta.status());
-         const std::string note = body->value("note", "");
-         const std::string author = r.caller.name();
-         const std::int64_t job = a->jobs().Submit(
-             "map.import",
-             [a, name = *name, yaml = *yaml, image = *image, note,
-              author](const JobRunner::Report& report) -> nav::Result<nlohmann::json> {
-               report(0.1, "decoding");
-               auto bytes = DecodeBase64(image);
-               if (!bytes.ok()) return bytes.status();
-               report(0.3, "reading the image");
-               auto grid = ImportMapServer(yaml, *bytes, name);
-               if (!grid.ok()) return grid.status();
-               report(0.7, "storing");
-               std::optional<std::int64_t> map_id;
-               auto maps_list = a->store().ListMaps();
-               if (!maps_list.ok()) return maps_list.status();
-               for (const auto& m : *maps_list) {
-                 if (m.name == name) map_id = m.id;
-               }
-               if (!map_id) {
-                 auto created = a->store().CreateMap(name, author);
-                 if (!created.ok()) return created.status();
-                 map_id = created->id;
-               }
-               auto version =
-                   a->store().AddVersion(*map_id, *grid, "import", author, std::nullopt, note);
-               if (!version.ok()) return version.status();
-               return ToJson(*version);
-             });
-         return JsonResponse(r.http, http::status::accepted,
-                             {{"job", job}, {"status_url", "/api/v1/jobs/" + std::to_string(job)}});
-       }});
+  router.Add({http::verb::post, "/api/v1/maps/import", Role::kOperator,
+              "Import a ROS map_server map (YAML text and base64 PGM or PNG) as a new map or a new "
+              "version of one; runs as a job (202, then GET /api/v1/jobs/{job})",
+              "maps", "MapImport", "JobAccepted", [a](const RouteRequest& r) {
+                auto body = ParseJsonObject(r.http, {"name", "yaml", "image_base64", "note"});
+                if (!body.ok()) return ErrorResponse(r.http, body.status());
+                auto name = StringField(*body, "name");
+                auto yaml = StringField(*body, "yaml");
+                auto image = StringField(*body, "image_base64");
+                for (const auto* f : {&name, &yaml, &image}) {
+                  if (!f->ok()) return ErrorResponse(r.http, f->status());
+                }
+                if (auto s = maps::ValidateName(*name, "name"); !s.ok())
+                  return ErrorResponse(r.http, s);
+                // Cheap checks now, so a bad request is a 400 and not a failed job.
+                auto meta = maps::ParseMapServerYaml(*yaml, *name + ".yaml");
+                if (!meta.ok()) return ErrorResponse(r.http, meta.status());
+                const std::string note = body->value("note", "");
+                const std::string author = r.caller.name();
+                const std::int64_t job = a->jobs().Submit(
+                    "map.import",
+                    [a, name = *name, yaml = *yaml, image = *image, note,
+                     author](const JobRunner::Report& report) -> nav::Result<nlohmann::json> {
+                      report(0.1, "decoding");
+                      auto bytes = DecodeBase64(image);
+                      if (!bytes.ok()) return bytes.status();
+                      report(0.3, "reading the image");
+                      auto grid = ImportMapServer(yaml, *bytes, name);
+                      if (!grid.ok()) return grid.status();
+                      report(0.7, "storing");
+                      // One transaction: a failed or interrupted import leaves no empty new map.
+                      auto version = a->store().ImportVersion(name, *grid, author, note);
+                      if (!version.ok()) return version.status();
+                      return ToJson(*version);
+                    });
+                return JsonResponse(
+                    r.http, http::status::accepted,
+                    {{"job", job}, {"status_url", "/api/v1/jobs/" + std::to_string(job)}});
+              }});
   router.Add({http::verb::get, "/api/v1/maps/{map}", Role::kViewer, "One map", "maps", "", "Map",
               [a](const RouteRequest& r) {
                 auto id = IdParam(r, "map");

@@ -1,4 +1,5 @@
 // Goals, stop and resume, mode, initial pose, door traversal and teleop.
+#include "nav/core/log.h"
 #include "nav/executive/navigator.h"
 #include "server/api/api_error.h"
 #include "server/api/api_json.h"
@@ -94,7 +95,19 @@ void AddMotionRoutes(Router& router, const ApiServer& api) {
          }
          if (auto s = a->Post(cmd); !s.ok()) return ErrorResponse(r.http, s);
          auto goal = a->store().AddGoal(body->dump(), r.caller.name());
-         if (!goal.ok()) return ErrorResponse(r.http, goal.status());
+         if (!goal.ok()) {
+           // The chair has the goal and drives to it: its record is what failed (a full or
+           // read-only disk), which the rider need not wait on. Said in the answer and the log.
+           nav::Log(nav::LogLevel::kWarning, "api",
+                    "goal accepted but not recorded: " + goal.status().message());
+           return JsonResponse(r.http, http::status::created,
+                               {{"id", nullptr},
+                                {"author", r.caller.name()},
+                                {"spec", *body},
+                                {"state", "active"},
+                                {"recorded", false},
+                                {"warning", goal.status().message()}});
+         }
          return JsonResponse(r.http, http::status::created, ToJson(*goal));
        }});
   router.Add({http::verb::get, "/api/v1/goals", Role::kViewer, "Recent goals, newest first",

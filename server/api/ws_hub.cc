@@ -4,7 +4,9 @@
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 #include <chrono>
 #include <deque>
 #include <set>
@@ -42,11 +44,25 @@ WsFrame TextFrame(const std::string& topic, const nlohmann::json& msg) {
 
 }  // namespace
 
-// One WebSocket client, on its own strand.
-class WsSession : public std::enable_shared_from_this<WsSession> {
+// One WebSocket client, on its own strand; the hub knows it by this interface.
+class WsSession {
  public:
-  WsSession(beast::tcp_stream stream, WsHub& hub, std::string account)
+  virtual ~WsSession() = default;
+  // Called with each tick's frames (any thread): sends the subscribed ones at their throttle.
+  virtual void Offer(std::shared_ptr<const std::vector<WsFrame>> frames) = 0;
+  virtual void Close() = 0;
+};
+
+namespace {
+
+// A client over Next: beast::tcp_stream (ws://) or TlsStream (wss://).
+template <class Next>
+class WsStreamSession final : public WsSession,
+                              public std::enable_shared_from_this<WsStreamSession<Next>> {
+ public:
+  WsStreamSession(Next stream, WsHub& hub, std::string account)
       : ws_(std::move(stream)), hub_(hub), account_(std::move(account)) {}
+  using std::enable_shared_from_this<WsStreamSession<Next>>::shared_from_this;
 
   void Start(Request request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -61,8 +77,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     });
   }
 
-  // Called with each tick's frames (any thread): sends the subscribed ones at their throttle.
-  void Offer(std::shared_ptr<const std::vector<WsFrame>> frames) {
+  void Offer(std::shared_ptr<const std::vector<WsFrame>> frames) override {
     boost::asio::post(ws_.get_executor(), [self = shared_from_this(), frames] {
       const auto now = SteadyClock::now();
       for (const WsFrame& f : *frames) {
@@ -83,7 +98,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     });
   }
 
-  void Close() {
+  void Close() override {
     boost::asio::post(ws_.get_executor(), [self = shared_from_this()] {
       if (!self->open_) return;
       self->open_ = false;
@@ -236,7 +251,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (!queue_.empty() && open_) Write();
   }
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Next> ws_;
   WsHub& hub_;
   std::string account_;
   beast::flat_buffer in_;
@@ -245,6 +260,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   bool writing_ = false;
   bool open_ = false;
 };
+
+}  // namespace
 
 WsHub::WsHub(const ApiOptions& options, MetricsRegistry& metrics, const ThreadPriority& priority)
     : options_(options),
@@ -284,7 +301,14 @@ void WsHub::Accept(beast::tcp_stream stream, Request request, std::string accoun
   beast::tcp_stream moved(boost::asio::make_strand(*io_));
   moved.socket().assign(protocol, fd, ec);
   if (ec) return;
-  std::make_shared<WsSession>(std::move(moved), *this, std::move(account))
+  std::make_shared<WsStreamSession<beast::tcp_stream>>(std::move(moved), *this, std::move(account))
+      ->Start(std::move(request));
+}
+
+void WsHub::Accept(TlsStream stream, Request request, std::string account) {
+  // A TLS session cannot change executor (its state is bound to the socket's), so a secure
+  // client's socket I/O stays on the HTTP threads; its frames are still built on the hub's.
+  std::make_shared<WsStreamSession<TlsStream>>(std::move(stream), *this, std::move(account))
       ->Start(std::move(request));
 }
 

@@ -17,6 +17,7 @@
 #include "server/api/metrics.h"
 #include "server/api/telemetry.h"
 #include "server/http/http_types.h"
+#include "server/http/request_handler.h"
 #include "server/runtime/snapshot.h"
 #include "server/runtime/thread_priority.h"
 
@@ -54,6 +55,8 @@ class WsHub {
 
   // Takes over an upgrade request whose token and Origin were checked.
   void Accept(boost::beast::tcp_stream stream, Request request, std::string account);
+  // The same over TLS (wss://).
+  void Accept(TlsStream stream, Request request, std::string account);
   // From any thread (the tick thread): queues the end-of-tick snapshot for broadcast. Cheap:
   // the work runs on the hub's thread, and a snapshot still waiting is replaced by the newer
   // one. Its status and pose go out only when no early sample of this tick or a newer one did.

@@ -18,6 +18,7 @@
 #include "server/app/calibrate_camera.h"
 #include "server/app/data_dir.h"
 #include "server/app/doctor.h"
+#include "server/app/service_notifier.h"
 #include "server/config/config.h"
 #include "server/http/http_listener.h"
 #include "server/http/static_site.h"
@@ -141,6 +142,9 @@ int Serve(const Config& config, const std::string& record_dir) {
     void TakeWebSocket(boost::beast::tcp_stream s, Request r, const ClientInfo& c) const override {
       if (target) target->TakeWebSocket(std::move(s), std::move(r), c);
     }
+    void TakeSecureWebSocket(TlsStream s, Request r, const ClientInfo& c) const override {
+      if (target) target->TakeSecureWebSocket(std::move(s), std::move(r), c);
+    }
   } handler;
   auto listener = HttpListener::Open(ioc, config.server.http, handler);
   if (!listener.ok()) return Fail(listener.status().message(), 1);
@@ -181,8 +185,15 @@ int Serve(const Config& config, const std::string& record_dir) {
   runtime.set_sample_listener([&](std::shared_ptr<const Snapshot> sample, double sample_ms) {
     api.OnSample(std::move(sample), sample_ms);
   });
+  // Under systemd: the watchdog is pinged from the tick while ticks are at most two periods
+  // apart, so a stalled control loop gets the service restarted.
+  ServiceNotifier notifier(std::chrono::duration_cast<ServiceNotifier::Clock::duration>(
+      2 * std::chrono::duration<double>(1.0 / config.runtime.control_hz)));
   RealtimeRunner runner(runtime);
-  runner.set_after_tick([&] { api.OnTick(runtime.snapshot()); });
+  runner.set_after_tick([&] {
+    api.OnTick(runtime.snapshot());
+    notifier.OnTick(ServiceNotifier::Clock::now());
+  });
   runner.Start();
   LOG_INFO("runtime") << "ticking at " << config.runtime.control_hz << " Hz";
 
@@ -190,6 +201,7 @@ int Serve(const Config& config, const std::string& record_dir) {
   signals.async_wait([&](const boost::system::error_code& ec, int signal) {
     if (ec) return;
     LOG_INFO("main") << "signal " << signal << ": stopping";
+    notifier.Stopping();
     (*listener)->Stop();
     api.Shutdown();
     ioc.stop();
@@ -197,7 +209,11 @@ int Serve(const Config& config, const std::string& record_dir) {
   (*listener)->Start();
   const unsigned short port = (*listener)->port();
   LOG_INFO("http") << "listening on " << config.server.http.bind_address << ":" << port;
-  std::cout << "autochaird is running: open http://localhost:" << port << std::endl;
+  std::cout << "autochaird is running: open " << ((*listener)->tls() ? "https" : "http")
+            << "://localhost:" << port << std::endl;
+  notifier.Ready("listening on " + config.server.http.bind_address + ":" + std::to_string(port) +
+                 ", ticking at " + std::to_string(static_cast<int>(config.runtime.control_hz)) +
+                 " Hz");
 
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back([&ioc] { ioc.run(); });

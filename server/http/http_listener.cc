@@ -4,6 +4,7 @@
 
 #include "nav/core/log.h"
 #include "server/http/http_session.h"
+#include "server/http/tls_context.h"
 
 namespace autochair::server {
 
@@ -25,6 +26,13 @@ nav::Result<std::shared_ptr<HttpListener>> HttpListener::Open(asio::io_context& 
                                                     "' is not an IP address");
   }
   std::shared_ptr<HttpListener> listener(new HttpListener(ioc, options, handler));
+  if (!options.tls_cert.empty() || !options.tls_key.empty()) {
+    auto tls = MakeTlsContext(options.tls_cert, options.tls_key);
+    if (!tls.ok()) {
+      return nav::Status::Error("invalid_config", "server.http." + tls.status().message());
+    }
+    listener->tls_ = std::move(tls).value();
+  }
   const tcp::endpoint endpoint(address, static_cast<unsigned short>(options.port));
   auto fail = [&](const char* what) {
     return nav::Status::Error("listen_failed",
@@ -59,7 +67,7 @@ void HttpListener::Accept() {
         if (ec) {
           LOG_WARNING("http") << "accept failed: " << ec.message();
         } else {
-          std::make_shared<HttpSession>(std::move(socket), self->options_, self->handler_)->Run();
+          StartHttpSession(std::move(socket), self->options_, self->handler_, self->tls_);
         }
         self->Accept();
       });

@@ -1,38 +1,22 @@
 #pragma once
 
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl/context.hpp>
 #include <memory>
-#include <optional>
 
 #include "server/http/http_server_options.h"
 #include "server/http/request_handler.h"
 
 namespace autochair::server {
 
-// One HTTP connection: reads a request (bounded size, bounded time), asks the handler, writes
-// the response, and repeats while the client keeps the connection alive.
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
- public:
-  HttpSession(boost::asio::ip::tcp::socket&& socket, const HttpServerOptions& options,
-              const RequestHandler& handler);
-  void Run();
-
- private:
-  void Read();
-  void OnHeader(boost::beast::error_code ec, std::size_t bytes);
-  void OnRead(boost::beast::error_code ec, std::size_t bytes);
-  void Reply(Response res);
-  void OnWrite(bool keep_alive, boost::beast::error_code ec, std::size_t bytes);
-  void Close();
-
-  boost::beast::tcp_stream stream_;
-  boost::beast::flat_buffer buffer_;
-  const HttpServerOptions& options_;
-  const RequestHandler& handler_;
-  std::optional<http::request_parser<http::string_body>> parser_;
-  std::shared_ptr<Response> response_;  // kept alive until the write completes
-  ClientInfo client_;
-};
+// Serves one accepted connection on the socket's strand: reads a request (bounded size,
+// bounded time), asks the handler, writes the response, and repeats while the client keeps
+// the connection alive; a WebSocket upgrade the handler accepts leaves with the stream.
+// With `tls` the connection starts with a TLS handshake (a client that does not speak TLS is
+// dropped) and the same loop runs over the encrypted stream; without, it is plain HTTP with no
+// TLS layer at all. `options` and `handler` must outlive the connection.
+void StartHttpSession(boost::asio::ip::tcp::socket socket, const HttpServerOptions& options,
+                      const RequestHandler& handler,
+                      std::shared_ptr<boost::asio::ssl::context> tls);
 
 }  // namespace autochair::server

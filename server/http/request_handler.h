@@ -1,6 +1,7 @@
 #pragma once
 
 #include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/ssl/ssl_stream.hpp>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -8,6 +9,9 @@
 #include "server/http/http_types.h"
 
 namespace autochair::server {
+
+// A connection after its TLS handshake (server.http.tls_cert/tls_key set).
+using TlsStream = boost::beast::ssl_stream<boost::beast::tcp_stream>;
 
 // Where a request came from (the session knows; the handler may rate-limit by it).
 struct ClientInfo {
@@ -33,6 +37,9 @@ class RequestHandler {
                                                const ClientInfo& client) const;
   virtual void TakeWebSocket(boost::beast::tcp_stream /*stream*/, Request /*request*/,
                              const ClientInfo& /*client*/) const {}
+  // The same over TLS (WSS). The default drops the connection.
+  virtual void TakeSecureWebSocket(TlsStream /*stream*/, Request /*request*/,
+                                   const ClientInfo& /*client*/) const {}
 };
 
 // The answer to /livez: the process is up and its HTTP threads answer.

@@ -69,6 +69,10 @@ class StaticSiteHandler final : public RequestHandler {
                      const ClientInfo& client) const override {
     next_.TakeWebSocket(std::move(stream), std::move(request), client);
   }
+  void TakeSecureWebSocket(TlsStream stream, Request request,
+                           const ClientInfo& client) const override {
+    next_.TakeSecureWebSocket(std::move(stream), std::move(request), client);
+  }
 
  private:
   const StaticSite* site_;  // null: no web app installed, everything goes to next

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <random>
 
@@ -152,6 +153,85 @@ TEST_F(MapStoreTest, EveryChangeIsAudited) {
   EXPECT_EQ((*log)[0].action, "destination.put");
   EXPECT_EQ((*log)[1].action, "map.create");
   EXPECT_TRUE(store_->Ping().ok());
+}
+
+TEST_F(MapStoreTest, AnImportCreatesItsMapAndVersionTogether) {
+  auto v1 = store_->ImportVersion("flat", RandomGrid(20, 10, 1), "alice", "first");
+  ASSERT_TRUE(v1.ok()) << v1.status().ToString();
+  EXPECT_EQ(v1->number, 1);
+  EXPECT_EQ(v1->source, "import");
+  // The same name again: the next version of that map, not a second map.
+  auto v2 = store_->ImportVersion("flat", RandomGrid(20, 10, 2), "bob", "");
+  ASSERT_TRUE(v2.ok()) << v2.status().ToString();
+  EXPECT_EQ(v2->map_id, v1->map_id);
+  EXPECT_EQ(v2->number, 2);
+  EXPECT_EQ(store_->ListMaps()->size(), 1u);
+  // A created map's record is the stored one, its time included.
+  auto other = store_->CreateMap("office", "alice");
+  ASSERT_TRUE(other.ok());
+  EXPECT_EQ(other->created_utc, store_->GetMap(other->id)->created_utc);
+}
+
+// Storage failures say what (disk full, read-only) and where (the database file).
+class StorageFailureTest : public MapStoreTest {
+ protected:
+  long long PageCount() {
+    sqlite3_stmt* stmt = nullptr;
+    sqlite3_prepare_v2(db_->handle(), "PRAGMA page_count", -1, &stmt, nullptr);
+    long long n = sqlite3_step(stmt) == SQLITE_ROW ? sqlite3_column_int64(stmt, 0) : -1;
+    sqlite3_finalize(stmt);
+    return n;
+  }
+  // The database cannot grow by a page: as a full disk looks to SQLite.
+  void FillDisk() {
+    ASSERT_TRUE(
+        db_->Exec("PRAGMA max_page_count = " + std::to_string(PageCount()), "limit pages").ok());
+  }
+};
+
+TEST_F(StorageFailureTest, AFullDiskIsReportedWithThePathAndWritesNothing) {
+  auto map = store_->CreateMap("home", "alice");
+  ASSERT_TRUE(map.ok());
+  FillDisk();
+  // A large grid needs new pages, so the insert fails.
+  auto v = store_->AddVersion(map->id, RandomGrid(200, 200, 1), "import", "a", std::nullopt, "");
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.status().code(), "storage_full");
+  EXPECT_THAT(v.status().message(), HasSubstr("disk full"));
+  EXPECT_THAT(v.status().message(), HasSubstr(path_));
+  // An import of a new name leaves no empty map behind.
+  auto imported = store_->ImportVersion("office", RandomGrid(200, 200, 2), "a", "");
+  EXPECT_EQ(imported.status().code(), "storage_full");
+  ASSERT_EQ(store_->ListMaps()->size(), 1u);
+  // A save of the editor: the same error, nothing written, and the store still works.
+  MapChanges c;
+  c.version = MapChanges::NewVersion{RandomGrid(200, 200, 3), 0, ""};
+  auto first = store_->AddVersion(map->id, RandomGrid(5, 5, 4), "import", "a", std::nullopt, "");
+  if (first.ok()) c.version->parent_id = first->id;
+  auto saved = store_->ApplyChanges(map->id, c, "a");
+  EXPECT_EQ(saved.status().code(), "storage_full");
+  ASSERT_TRUE(db_->Exec("PRAGMA max_page_count = 1073741823", "lift the limit").ok());
+  EXPECT_TRUE(store_->ApplyChanges(map->id, c, "a").ok());
+}
+
+TEST_F(StorageFailureTest, AReadOnlyDatabaseIsReportedWithThePath) {
+  auto map = store_->CreateMap("home", "alice");
+  ASSERT_TRUE(map.ok());
+  auto v1 = store_->AddVersion(map->id, RandomGrid(20, 10, 1), "import", "a", std::nullopt, "");
+  ASSERT_TRUE(v1.ok());
+  ASSERT_TRUE(db_->Exec("PRAGMA query_only = 1", "make read-only").ok());
+  for (const nav::Status& s :
+       {store_->Approve(map->id, v1->id, "a"),
+        store_->ImportVersion("office", RandomGrid(20, 10, 2), "a", "").status(),
+        store_->PutDestination({0, map->id, "hall", nav::Pose2()}, "a").status()}) {
+    EXPECT_EQ(s.code(), "storage_read_only") << s.ToString();
+    EXPECT_THAT(s.message(), HasSubstr("read-only"));
+    EXPECT_THAT(s.message(), HasSubstr(path_));
+  }
+  // Reads go on.
+  EXPECT_TRUE(store_->LoadGrid(v1->id).ok());
+  EXPECT_TRUE(store_->Ping().ok());
+  EXPECT_EQ(store_->ListMaps()->size(), 1u);
 }
 
 // A save with a version, places and zones: everything lands, or (one bad item anywhere)

@@ -7,12 +7,15 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "maps/accounts.h"
 #include "maps/database.h"
 #include "maps/map_store.h"
 #include "nav/core/clock.h"
 #include "server/api/api_server.h"
+#include "server/http/http_listener.h"
 #include "server/runtime/runtime.h"
 
 namespace autochair::server::api {
@@ -56,6 +59,26 @@ class ApiFixture : public ::testing::Test {
     req.prepare_payload();
     return api_->Handle(req, ClientInfo{"127.0.0.1"});
   }
+  // For the socket tests: `handler` served on an ephemeral loopback port with a 4 KiB body
+  // limit and two I/O threads; StopListening undoes it (before ApiFixture::TearDown).
+  void Listen(RequestHandler& handler, HttpServerOptions http = {}) {
+    http.bind_address = "127.0.0.1";
+    http.port = 0;
+    http.body_limit_bytes = 4096;
+    auto listener = HttpListener::Open(ioc_, http, handler);
+    ASSERT_TRUE(listener.ok()) << listener.status().ToString();
+    listener_ = *listener;
+    listener_->Start();
+    for (int i = 0; i < 2; ++i) threads_.emplace_back([this] { ioc_.run(); });
+  }
+  void StopListening() {
+    api_->Shutdown();
+    if (listener_) listener_->Stop();
+    ioc_.stop();
+    for (auto& t : threads_) t.join();
+    threads_.clear();
+  }
+
   static nlohmann::json Json(const Response& res) {
     return nlohmann::json::parse(res.body(), nullptr, false);
   }
@@ -74,6 +97,8 @@ class ApiFixture : public ::testing::Test {
   boost::asio::io_context ioc_;
   ApiOptions options_;
   std::unique_ptr<ApiServer> api_;
+  std::shared_ptr<HttpListener> listener_;  // Listen's
+  std::vector<std::thread> threads_;
 };
 
 }  // namespace autochair::server::api

@@ -22,21 +22,10 @@ class ApiLoopbackTest : public ApiFixture {
  protected:
   void SetUp() override {
     ApiFixture::SetUp();
-    HttpServerOptions http;
-    http.bind_address = "127.0.0.1";
-    http.port = 0;
-    http.body_limit_bytes = 4096;
-    auto listener = HttpListener::Open(ioc_, http, *api_);
-    ASSERT_TRUE(listener.ok()) << listener.status().ToString();
-    listener_ = *listener;
-    listener_->Start();
-    for (int i = 0; i < 2; ++i) threads_.emplace_back([this] { ioc_.run(); });
+    Listen(*api_);
   }
   void TearDown() override {
-    api_->Shutdown();
-    listener_->Stop();
-    ioc_.stop();
-    for (auto& t : threads_) t.join();
+    StopListening();
     ApiFixture::TearDown();
   }
   void ConfigureOptions(ApiOptions& options) override {
@@ -117,9 +106,6 @@ class ApiLoopbackTest : public ApiFixture {
       api_->OnTick(runtime_->snapshot());
     }
   }
-
-  std::shared_ptr<HttpListener> listener_;
-  std::vector<std::thread> threads_;
 };
 
 TEST_F(ApiLoopbackTest, RoutesAnswerOverSockets) {
