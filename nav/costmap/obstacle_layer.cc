@@ -86,6 +86,7 @@ void ObstacleLayer::Apply(const ObstacleObservation& o, Bounds& bounds) {
     bounds.Expand(end);
     if (hit && options_.mark_scan_hits && r <= options_.obstacle_max_range) Mark(end, o.stamp);
   }
+  for (const FreeDisc& d : o.vacated) ClearDisc(d, bounds);
   const double max_sq = options_.obstacle_max_range * options_.obstacle_max_range;
   for (const Eigen::Vector2d& p : o.points) {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
@@ -93,6 +94,34 @@ void ObstacleLayer::Apply(const ObstacleObservation& o, Bounds& bounds) {
     Mark(p, o.stamp);
     bounds.Expand(p);
   }
+}
+
+void ObstacleLayer::ClearDisc(const FreeDisc& d, Bounds& bounds) {
+  if (grid_.width() == 0 || grid_.height() == 0 || !(d.radius > 0)) return;
+  if (!std::isfinite(d.centre.x()) || !std::isfinite(d.centre.y())) return;
+  const double r = grid_.resolution();
+  const int n = static_cast<int>(std::ceil(d.radius / r));
+  const CellIndex c0 = grid_.WorldToCellUnchecked(d.centre);
+  for (int dy = -n; dy <= n; ++dy) {
+    for (int dx = -n; dx <= n; ++dx) {
+      const CellIndex c{c0.x + dx, c0.y + dy};
+      if (!grid_.Contains(c) || grid_.at(c) != kLethalCost) continue;
+      if ((grid_.CellCenter(c) - d.centre).norm() > d.radius) continue;
+      // Free, and its sightings forgotten: a mark needs confirming afresh.
+      grid_.at(c) = kFreeCost;
+      newest_mark_.erase(MarkKey(grid_.CellCenter(c)));
+      bounds.Expand(grid_.CellCenter(c));
+    }
+  }
+}
+
+std::int64_t ObstacleLayer::MarkKey(const Eigen::Vector2d& centre) const {
+  // The cell keyed by its centre's integer coordinates from the map origin (32 bits each):
+  // stable while the rolling grid moves by whole cells.
+  const double r = grid_.resolution();
+  const std::int64_t kx = static_cast<std::int64_t>(std::floor(centre.x() / r));
+  const std::int64_t ky = static_cast<std::int64_t>(std::floor(centre.y() / r));
+  return (kx << 32) ^ (ky & 0xffffffff);
 }
 
 void ObstacleLayer::ClearRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
@@ -123,13 +152,8 @@ void ObstacleLayer::Mark(const Eigen::Vector2d& p, Time stamp) {
     grid_.at(*c) = kLethalCost;
     return;
   }
-  // The cell keyed by its centre's integer coordinates from the map origin (32 bits each):
-  // stable while the rolling grid moves by whole cells.
   const Eigen::Vector2d centre = grid_.CellCenter(*c);
-  const double r = grid_.resolution();
-  const std::int64_t kx = static_cast<std::int64_t>(std::floor(centre.x() / r));
-  const std::int64_t ky = static_cast<std::int64_t>(std::floor(centre.y() / r));
-  const std::int64_t key = (kx << 32) ^ (ky & 0xffffffff);
+  const std::int64_t key = MarkKey(centre);
   CellSightings& seen = newest_mark_[key];
   if (seen.frames > 0 && seen.newest == stamp) return;  // this frame already counted it
   const bool recent =

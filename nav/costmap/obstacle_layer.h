@@ -35,6 +35,10 @@ class ObstacleLayer : public SensorGridLayer {
   // Clears the cells from `from` to `to`, the last one only when `include_end`.
   void ClearRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, bool include_end);
   void Mark(const Eigen::Vector2d& p, Time stamp);
+  // Frees the marked cells whose centres lie in the disc.
+  void ClearDisc(const FreeDisc& d, Bounds& bounds);
+  // A cell's key in newest_mark_, from its centre.
+  std::int64_t MarkKey(const Eigen::Vector2d& centre) const;
   // Forgets the marks in view that no observation renewed for the persistence.
   void Forget(Time now, Bounds& bounds);
   // True when the last observation looked at `p` (its bin returned a range reaching p), so a

@@ -23,11 +23,20 @@ struct ClearingScan {
 };
 
 // One perception frame for the obstacle layer, in the map frame.
+// A disc known free now (where a tracked person walked and has left), m.
+struct FreeDisc {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
+
 struct ObstacleObservation {
   Time stamp{};                                      // capture time
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // where the scan's rays start, m
   std::vector<Eigen::Vector2d> points;               // obstacle cell centres to mark, m
   ClearingScan scan;                                 // rays that clear free space
+  // Cleared after the rays and before the marks: a person's marks out of view (seen from the
+  // side, then passed) no ray would clear, and they close corridors for good.
+  std::vector<FreeDisc> vacated;
 };
 
 // The 3D obstacle memory projected to the floor: the centres of the occupied 2D cells, map

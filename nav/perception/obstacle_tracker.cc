@@ -12,6 +12,9 @@ namespace {
 
 // A track in view but not seen this many frames in a row is gone.
 constexpr int kMaxMisses = 2;
+// A partial sighting's centre lies within the person's disc, give or take this (the track's
+// prediction drifts while only parts of them are seen), m.
+constexpr double kSightingSlackM = 0.1;
 
 std::int64_t Key(int x, int y) {
   return (static_cast<std::int64_t>(x) << 32) ^ static_cast<std::uint32_t>(y);
@@ -145,7 +148,14 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     track_used[p.track] = cluster_used[p.cluster] = true;
     Track& t = tracks_[p.track];
     const Cluster& c = clusters[p.cluster];
-    if (!c.whole) continue;  // seen, so not missed; but its centre says little
+    if (!c.whole) {
+      // Seen, so not missed; its centre says little of where the person is going, but the
+      // memory took in what was seen of them there: their trail, to forget once they leave.
+      // Only what lies within the person (a wall's stub beside them is no trail of theirs).
+      AddTrailPoint(t, t.position);
+      if (Within(t, c.centre, t.position)) AddTrailPoint(t, c.centre);
+      continue;
+    }
     const double dt = ToSeconds(stamp - t.last_seen);
     const Eigen::Vector2d residual = c.centre - t.position;
     t.position += options_.position_gain * residual;
@@ -157,9 +167,8 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     t.last_seen = stamp;
     ++t.updates;
     t.misses = 0;
-    if (t.trail.empty() || (c.centre - t.trail.back()).norm() >= options_.trail_spacing_m) {
-      t.trail.push_back(c.centre);
-    }
+    AddTrailPoint(t, c.centre);
+    AdoptPartialSightings(t, stamp);
   }
   // Tracks not seen: kept while out of view (predicted on), dropped when they should show.
   std::vector<Track> kept;
@@ -172,6 +181,19 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     kept.push_back(t);
   }
   tracks_ = std::move(kept);
+  // Partial sightings nobody is tracked at yet: kept for a while, for the track the person
+  // gets once seen whole (the first glimpse at the edge of the view is of them too).
+  const auto stale = [&](const Sighting& o) {
+    return ToSeconds(stamp - o.stamp) > options_.coast_s;
+  };
+  partial_sightings_.erase(
+      std::remove_if(partial_sightings_.begin(), partial_sightings_.end(), stale),
+      partial_sightings_.end());
+  for (std::size_t j = 0; j < clusters.size(); ++j) {
+    if (!cluster_used[j] && !clusters[j].whole && partial_sightings_.size() < kMaxSightings) {
+      partial_sightings_.push_back({clusters[j].centre, stamp});
+    }
+  }
   for (std::size_t j = 0; j < clusters.size(); ++j) {
     if (cluster_used[j] || !clusters[j].whole) continue;
     Track t;
@@ -184,6 +206,35 @@ void ObstacleTracker::Update(Time stamp, const std::vector<Eigen::Vector2d>& poi
     t.trail.push_back(clusters[j].centre);
     tracks_.push_back(t);
   }
+}
+
+bool ObstacleTracker::Within(const Track& t, const Eigen::Vector2d& p,
+                             const Eigen::Vector2d& centre) const {
+  return (p - centre).norm() <= t.radius + options_.vacated_margin_m + kSightingSlackM;
+}
+
+void ObstacleTracker::AddTrailPoint(Track& t, const Eigen::Vector2d& p) const {
+  for (const Eigen::Vector2d& q : t.trail) {
+    if ((p - q).norm() < options_.trail_spacing_m) return;
+  }
+  t.trail.push_back(p);
+}
+
+void ObstacleTracker::AdoptPartialSightings(Track& t, Time stamp) {
+  // A sighting is this track's when the track, walked back at its velocity to the sighting's
+  // time, was within the gate of it.
+  auto mine = [&](const Sighting& o) {
+    return Within(t, o.centre, t.position - ToSeconds(stamp - o.stamp) * t.velocity);
+  };
+  auto kept = partial_sightings_.begin();
+  for (const Sighting& o : partial_sightings_) {
+    if (mine(o)) {
+      AddTrailPoint(t, o.centre);
+    } else {
+      *kept++ = o;
+    }
+  }
+  partial_sightings_.erase(kept, partial_sightings_.end());
 }
 
 std::vector<MovingObstacle> ObstacleTracker::Moving() const {

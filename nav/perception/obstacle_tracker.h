@@ -111,7 +111,10 @@ class ObstacleTracker {
   // The trail points walking tracks have left since the last call, each returned once.
   std::vector<VacatedDisc> TakeVacated();
   const std::vector<Track>& tracks() const { return tracks_; }
-  void Clear() { tracks_.clear(); }
+  void Clear() {
+    tracks_.clear();
+    partial_sightings_.clear();
+  }
 
  private:
   struct Cluster {
@@ -126,8 +129,23 @@ class ObstacleTracker {
   bool SeenWhole(const LaserScan& scan, int first_bin, double first_range, int last_bin,
                  double last_range) const;
 
+  // Whether p (a partial sighting's centre) lies within the track's disc set at `centre`.
+  bool Within(const Track& t, const Eigen::Vector2d& p, const Eigen::Vector2d& centre) const;
+  // Adds p to the track's trail unless a trail point is within trail_spacing_m of it.
+  void AddTrailPoint(Track& t, const Eigen::Vector2d& p) const;
+  // Moves the partial sightings that were this track's (see Update) into its trail.
+  void AdoptPartialSightings(Track& t, Time stamp);
+
+  // A cluster seen only in part that matched no track, m.
+  struct Sighting {
+    Eigen::Vector2d centre;
+    Time stamp;
+  };
+  static constexpr std::size_t kMaxSightings = 256;  // a bound for cluttered views
+
   TrackerOptions options_;
   std::vector<Track> tracks_;
+  std::vector<Sighting> partial_sightings_;
   int next_id_ = 1;
 };
 

@@ -37,9 +37,11 @@ constexpr double kCornerSpan = 0.35;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPredictionStep = 0.02;  // s
 constexpr double kHistory = 1.0;          // commands kept beyond the latency, s
-constexpr double kStill = 1e-3;
-constexpr double kMoving = 0.02;  // m/s: measured speeds beyond this are driving           // m/s
-                                  // or rad/s: below this a rate counts as zero
+constexpr double kStill = 1e-3;           // m/s or rad/s: below this a rate counts as zero
+constexpr double kMoving = 0.02;          // m/s: measured speeds beyond this are driving
+// A squeezed step's rollouts may come this much nearer than its start (the clearance estimate
+// wobbles by about that as the pose moves between cells), m.
+constexpr double kSqueezeSlackM = 0.01;
 
 // The part of [lo, hi] reachable from `value` within one period (accelerating by at most `up`
 // away from zero, braking by at most `down`): a single value when they do not meet.
@@ -149,6 +151,7 @@ void LocalController::Reset() {
   still_steps_ = 0;
   mode_ = Mode::kFollow;
   corner_yaw_.reset();
+  yield_move_.reset();
   sent_.clear();
 }
 
@@ -201,8 +204,12 @@ bool LocalController::PoseClear(const Pose2& pose, double* clearance, bool run) 
   if (nearest > free_distance_ + 1.5 * map_->resolution()) return true;
   const costmap::Cost unknown =
       options_.unknown_is_obstacle ? costmap::kLethalCost : costmap::kFreeCost;
-  return costmap::FootprintCost(*map_, pose, run ? run_footprint_ : padded_footprint_, unknown) <
-         costmap::kLethalCost;
+  const costmap::Footprint& footprint = squeeze_ == Squeeze::kBare         ? footprint_
+                                        : run || squeeze_ == Squeeze::kRun ? run_footprint_
+                                                                           : padded_footprint_;
+  if (costmap::FootprintCost(*map_, pose, footprint, unknown) >= costmap::kLethalCost) return false;
+  // Squeezed: no nearer to anything than where the step started.
+  return squeeze_ == Squeeze::kNone || *clearance >= squeeze_floor_m_;
 }
 
 bool LocalController::RolloutClear(const Pose2& start, const Twist& first, bool braking,
@@ -427,6 +434,20 @@ ControlOutput LocalController::Step(const ControlInput& in) {
     costmap::ComputeDistanceField(*map_, distance_, reach);
   }
 
+  // The chair can end up nearer to something than its margin (a leaf it brushed past, drift in
+  // a doorway, an obstacle that appeared): then every rollout starts in collision and it would
+  // never move again. This step's margin shrinks to what it has, and no rollout may come nearer.
+  squeeze_ = Squeeze::kNone;
+  {
+    double c = 0;
+    for (const Squeeze s : {Squeeze::kNone, Squeeze::kRun, Squeeze::kBare}) {
+      squeeze_ = s;
+      if (PoseClear(predicted, &c)) break;
+      if (s == Squeeze::kBare) squeeze_ = Squeeze::kNone;  // in collision: nothing helps
+    }
+    squeeze_floor_m_ = c - kSqueezeSlackM;
+  }
+
   const double s_lo = located_ ? progress_s_ - 0.5 : 0.0;
   const double s_hi = located_ ? progress_s_ + 2.0 : path_.length();
   const PathPoint near = path_.Nearest(predicted.translation(), s_lo, s_hi);
@@ -517,12 +538,21 @@ ControlOutput LocalController::Step(const ControlInput& in) {
       std::max(o.min_approach_speed, std::sqrt(o.max_decel * std::max(0.0, out.remaining_m)));
   if (std::isfinite(obstacle))
     cap = std::min(cap, std::sqrt(o.max_decel * std::max(0.0, to_obstacle)));
+  cap = std::min(cap, BlindEdgeCap(near.s));
   // Arrive at a sharp corner slowly enough to turn there.
   const double to_corner =
       path_.NextCorner(near.s, near.s + o.lookahead_m + 1.0, kSharpTurn) - near.s;
   if (to_corner < o.lookahead_m + 1.0 && near.s + to_corner < path_.length() - 1e-6) {
     cap = std::min(cap,
                    std::sqrt(kCornerSpeed * kCornerSpeed + o.max_decel * std::max(0.0, to_corner)));
+  }
+  // A move making way for someone goes on while it still misses them, whatever the path does.
+  if (yield_move_) {
+    if (const std::optional<Twist> away = Yield(predicted, from)) {
+      still_steps_ = 0;
+      out.status = ControlStatus::kYielding;
+      return Finish(out, *away, in.now);
+    }
   }
   if (const std::optional<Twist> run = TrackRun(predicted, from, cap, near)) {
     still_steps_ = 0;
@@ -549,14 +579,59 @@ ControlOutput LocalController::Step(const ControlInput& in) {
   return Finish(out, *best, in.now);
 }
 
+double LocalController::BlindEdgeCap(double s) const {
+  const LocalControllerOptions& o = options_;
+  constexpr double kStep = 0.1;  // m along the path
+  const double r = map_->resolution();
+  // Whether something lethal lies on the sideways segment from the chair's side out to reach.
+  const auto walled = [&](const PathPoint& p, double side) {
+    const Eigen::Vector2d normal = side * Eigen::Vector2d(-std::sin(p.yaw), std::cos(p.yaw));
+    for (double d = footprint_.half_width; d <= o.blind_reach_m + 1e-9; d += r) {
+      const auto cell = map_->WorldToCell(p.point + d * normal);
+      if (cell && map_->at(*cell) == costmap::kLethalCost) return true;
+    }
+    return false;
+  };
+  // Edges within blind_ahead_m cap the speed at once; further ones (up to the distance it
+  // takes to slow down from max_speed) as sqrt(v^2 + a d), with half the braking in reserve.
+  const double slow_m =
+      (o.max_speed * o.max_speed - o.blind_edge_speed * o.blind_edge_speed) / o.max_decel;
+  const double horizon = o.blind_ahead_m + std::max(0.0, slow_m);
+  bool before[2] = {false, false};
+  for (double ds = 0; ds <= horizon + 1e-9; ds += kStep) {
+    const PathPoint p = path_.At(s + ds);
+    for (int k = 0; k < 2; ++k) {
+      const bool now = walled(p, k == 0 ? 1.0 : -1.0);
+      if (ds > 0 && now != before[k]) {
+        const double beyond = std::max(0.0, ds - o.blind_ahead_m);
+        return std::sqrt(o.blind_edge_speed * o.blind_edge_speed + o.max_decel * beyond);
+      }
+      before[k] = now;
+    }
+    if (p.s >= path_.length()) break;
+  }
+  return kInfinity;
+}
+
 double LocalController::ObstacleOnPath(double s) const {
   constexpr double kStep = 0.1;  // m
+  // On the path is inside the rectangle: the collision check counts the cells within half a
+  // cell of it, which a path the planner checked at other cell centres may graze.
+  const costmap::Footprint exact = Padded(footprint_, -0.5 * map_->resolution());
+  const auto in_collision = [&](const PathPoint& p) {
+    return costmap::FootprintInCollision(*map_, Pose2(p.point.x(), p.point.y(), p.yaw), exact,
+                                         options_.unknown_is_obstacle);
+  };
+  // Set on the path where the chair is, the rectangle may already touch something it brushes
+  // past (a leaf, a jamb, within the half cell the check adds): what it is leaving is not in
+  // its way, so the check starts where the path first comes clear (within kLeaveM).
+  constexpr double kLeaveM = 0.3;
+  bool leaving = in_collision(path_.At(s));
   for (double ds = kStep; ds <= options_.path_check_m + 1e-9; ds += kStep) {
     const PathPoint p = path_.At(s + ds);
-    if (costmap::FootprintInCollision(*map_, Pose2(p.point.x(), p.point.y(), p.yaw), footprint_,
-                                      options_.unknown_is_obstacle)) {
-      return ds;
-    }
+    const bool hit = in_collision(p);
+    leaving = leaving && hit && ds <= kLeaveM + 1e-9;
+    if (hit && !leaving) return ds;
     if (p.s >= path_.length()) break;
   }
   return kInfinity;

@@ -73,8 +73,15 @@ struct LocalControllerOptions {
   double path_check_m = 3.0;          // the path this far ahead is checked for obstacles on it, m
   double blocked_margin_m = 0.3;      // stop this far (along the path) before an obstacle on it, m
   double stall_time_s = 2.0;          // standing still this long short of the goal is blocked, s
-  bool unknown_is_obstacle = false;   // unknown cells reject rollouts (off: the camera's blind
-                                      // spots behind and beside the chair are unknown)
+  // Past the end of a wall beside the path (a doorway, a corner, the end of a shelf) someone
+  // can step out unseen: the chair passes such an edge slowly enough to stop short of them
+  // (0.6 m/s stops within about 0.4 m with 0.25 s latency). An edge is where a sideways look
+  // from the path, out to blind_reach_m, goes from meeting an obstacle to meeting none.
+  double blind_edge_speed = 0.6;     // m/s
+  double blind_ahead_m = 2.5;        // edges this far ahead along the path slow the chair, m
+  double blind_reach_m = 1.5;        // how far sideways from the path the look goes, m
+  bool unknown_is_obstacle = false;  // unknown cells reject rollouts (off: the camera's blind
+                                     // spots behind and beside the chair are unknown)
   // People keep walking after a rollout ends: the chair standing at its end must miss where
   // they will be for this long too (long enough to pull out of a lane and wait), s.
   double people_after_s = 1.5;
@@ -149,6 +156,13 @@ struct LocalControllerOptions {
             Range{0.0, 2.0});
     v.Field("stall_time_s", stall_time_s, "standing still this long is blocked, s",
             Range{0.2, 30.0});
+    v.Field("blind_edge_speed", blind_edge_speed,
+            "speed past the end of a wall beside the path, where someone may step out, m/s",
+            Range{0.1, 1.6});
+    v.Field("blind_ahead_m", blind_ahead_m, "wall ends this far ahead slow the chair, m",
+            Range{0.0, 10.0});
+    v.Field("blind_reach_m", blind_reach_m, "sideways reach of the look for wall ends, m",
+            Range{0.3, 5.0});
     v.Field("unknown_is_obstacle", unknown_is_obstacle, "unknown cells reject rollouts");
     v.Field("people_after_s", people_after_s,
             "how long the chair standing at a rollout's end must miss people walking, s",
@@ -256,6 +270,9 @@ class LocalController {
   // Arc length ahead of s (m) where the chair's rectangle, set on the path facing along it, first
   // touches a lethal cell; infinity when clear for path_check_m.
   double ObstacleOnPath(double s) const;
+  // The speed cap for the nearest wall end beside the path ahead of s (see blind_edge_speed);
+  // infinity when there is none within reach.
+  double BlindEdgeCap(double s) const;
   // On a narrow straight run (see LocalControllerOptions::run_straight_m): the line-tracking
   // command within the dynamic window, when it is admissible; nullopt otherwise.
   std::optional<Twist> TrackRun(const Pose2& start, const Twist& from, double speed_cap,
@@ -263,7 +280,9 @@ class LocalController {
   // When someone walking will come within yield_gap_m of the chair standing at `start` within
   // yield_horizon_s: the admissible move that keeps furthest from everything over that time
   // (people, then obstacles), if it gains on standing still; nullopt otherwise.
-  std::optional<Twist> Yield(const Pose2& start, const Twist& from) const;
+  // A chosen move is kept while it still misses everyone: chosen afresh each period, the
+  // choice wavers as the person nears, and the chair ends up standing half out of their way.
+  std::optional<Twist> Yield(const Pose2& start, const Twist& from);
   // The smallest gap between the chair standing at `pose` and the moving obstacles over
   // [rollout start + from_s, + to_s] (m; those already touching at `start` are skipped), and
   // the time of the first contact (s after the rollout start; infinity: none).
@@ -273,6 +292,17 @@ class LocalController {
   };
   PeopleGap MovingGap(const Pose2& pose, const Pose2& start, double from_s, double to_s) const;
   double YieldScore(const PeopleGap& gap) const;
+  // A way of making way: `first` for switch_s, then `then` until move_s, then standing.
+  struct YieldMove {
+    Twist first, then;
+    double switch_s = 0;
+    double move_s = 0;
+    Time started{};  // when its first pose was reached (a rollout start)
+  };
+  // The move's part from move time `from_s` on, from `start`, then standing until horizon_s:
+  // the gap to the people and (in *clearance) to obstacles; false when it meets an obstacle.
+  bool RollYieldMove(const Pose2& start, const YieldMove& move, double from_s, double horizon_s,
+                     PeopleGap* gap, double* clearance) const;
   // One period of braking from `from` at the limits.
   Twist Brake(const Twist& from) const;
   ControlOutput Finish(ControlOutput out, const Twist& command, Time now);
@@ -293,8 +323,14 @@ class LocalController {
   double turn_done_angle_ = 0.0;  // the heading error that ends the current turn on the spot, rad
   double settle_left_m_ = 0.0;    // forward travel before the casters trail again, m
   std::optional<double> corner_yaw_;       // the heading a turn at a path corner ends at, rad
+  std::optional<YieldMove> yield_move_;    // the move making way, while it lasts
   std::deque<Sent> sent_;                  // recent commands, oldest first
   const costmap::Costmap* map_ = nullptr;  // during Step only
+  // This step's margin, when the chair starts it nearer to an obstacle than footprint_padding
+  // (kRun: run_padding_m; kBare: none), and the clearance rollouts must keep then, m.
+  enum class Squeeze { kNone, kRun, kBare };
+  Squeeze squeeze_ = Squeeze::kNone;
+  double squeeze_floor_m_ = 0.0;
   const std::vector<MovingObstacle>* moving_ = nullptr;  // during Step only
   Time rollout_start_{};             // when a rollout's first pose is reached (now + latency)
   costmap::DistanceField distance_;  // of the current Step's costmap (bounded)

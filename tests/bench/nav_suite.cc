@@ -90,6 +90,7 @@ nav::Result<BenchReport> RunNavSuite(const BenchContext& ctx) {
   std::vector<double> control_ms, plan_ms, time_ratios;
   int successes = 0, attempted = 0, stops_for_people = 0;
   const int contacts_before = static_cast<int>(sim.contacts().size());
+  int traced_contacts = contacts_before;
   nlohmann::json cases = nlohmann::json::array();
   for (int g = 0; g < goal_count; ++g) {
     double shortest = 0;
@@ -123,15 +124,35 @@ nav::Result<BenchReport> RunNavSuite(const BenchContext& ctx) {
         }
       }
       moving = v > 0.2 ? true : (v < 0.05 ? false : moving);
-      if (trace && st.tick % 10 == 0) {
+      // Near people (or at a contact) the trace is every tick, with what the tracker follows.
+      bool person_near = false;
+      for (const auto& person :
+           trace ? sim.PeopleAt(sim.elapsed_s()) : std::vector<hw::sim::SolidCylinder>{}) {
+        person_near |= (person.center - sim.true_pose().translation()).norm() < kPersonNear;
+      }
+      if (trace && static_cast<int>(sim.contacts().size()) > traced_contacts) {
+        for (; traced_contacts < static_cast<int>(sim.contacts().size()); ++traced_contacts) {
+          const auto& c = sim.contacts()[traced_contacts];
+          std::cerr << "CONTACT t=" << c.time_s << " at (" << c.point.x() << ", " << c.point.y()
+                    << ") with " << c.what << "\n";
+        }
+      }
+      if (trace && (person_near || st.tick % 10 == 0)) {
         std::cerr << "goal " << g + 1 << " t=" << nav::ToSeconds(st.now) << " truth "
                   << sim.true_pose() << " v=" << sim.true_speed() << " "
                   << nav::executive::ToString(n.mission) << " ctl=" << n.control_status
                   << " gate=" << n.gate_reason
                   << (n.events.empty()
                           ? ""
-                          : " last event: " + n.events.back().code + " " + n.events.back().message)
-                  << "\n";
+                          : " last event: " + n.events.back().code + " " + n.events.back().message);
+        for (const auto& person : sim.PeopleAt(sim.elapsed_s())) {
+          std::cerr << " person (" << person.center.x() << ", " << person.center.y() << ")";
+        }
+        for (const auto& m : n.moving_obstacles) {
+          std::cerr << " track (" << m.position.x() << ", " << m.position.y() << ") v ("
+                    << m.velocity.x() << ", " << m.velocity.y() << ")";
+        }
+        std::cerr << "\n";
       }
       // Done once the mission has said something and is no longer running.
       return n.events_total > events_before && !nav::executive::IsActive(n.mission);
@@ -183,7 +204,9 @@ SuiteInfo NavSuite() {
           "the whole stack in lockstep simulation: random reachable goals, people walking",
           {{"world", "bundled world name or world file (default: the config's, office)"},
            {"goals", "goals to drive to, one after another (default 20)"},
-           {"trace", "yes: print the chair's state once a simulated second (default no)"}},
+           {"trace",
+            "yes: print the chair's state once a simulated second (every tick near people), "
+            "the people, the tracks and each contact (default no)"}},
           RunNavSuite};
 }
 

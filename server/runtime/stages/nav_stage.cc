@@ -243,7 +243,11 @@ void NavStage::FeedPerception(RuntimeState& state) {
       if (door_.active()) door_.OnFrame(frame, *pose);
       // Points beside the map's walls are the walls; the rest may be people walking.
       tracker_.Update(frame.stamp, local.points, *pose, frame.scan);
-      for (const auto& d : tracker_.TakeVacated()) state.vacated.push_back(d);
+      for (const auto& d : tracker_.TakeVacated()) {
+        state.vacated.push_back(d);
+        local.vacated.push_back({d.centre, d.radius});
+        global.vacated.push_back({d.centre, d.radius});
+      }
       obstacle_points_ = std::make_shared<const std::vector<Eigen::Vector2d>>(local.points);
       local_.AddObservation(std::move(local));
       global_.AddObservation(std::move(global));

@@ -175,6 +175,27 @@ TEST(ObstacleLayerTest, MarksOutOfViewAreKeptUntilTheCameraLooksAgain) {
   EXPECT_EQ(f.At(behind.x(), behind.y()), kFreeCost);
 }
 
+TEST(ObstacleLayerTest, ADiscAPersonLeftIsFreedOutOfView) {
+  ObstacleFixture f(1, /*mark_scan_hits=*/false);
+  // A person seen beside the chair, then out of view (behind it): no ray will clear them.
+  const Eigen::Vector2d person(-1.0, 0.3), wall(-1.0, -0.5);
+  f.layer->AddObservation(Frame(1.0, {person, person + Eigen::Vector2d(0.1, 0), wall}));
+  f.layered.UpdateMap(Pose2());
+  ASSERT_EQ(f.At(person.x(), person.y()), kLethalCost);
+  // The tracker says they walked on from there; the wall nearby stays.
+  ObstacleObservation o = Frame(2.0, {}, Scan(71, 1.8f));
+  o.vacated.push_back({person, 0.3});
+  f.layer->AddObservation(o);
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(person.x(), person.y()), kFreeCost);
+  EXPECT_EQ(f.At(person.x() + 0.1, person.y()), kFreeCost);
+  EXPECT_EQ(f.At(wall.x(), wall.y()), kLethalCost);
+  // A later sighting there marks it again.
+  f.layer->AddObservation(Frame(3.0, {person}));
+  f.layered.UpdateMap(Pose2());
+  EXPECT_EQ(f.At(person.x(), person.y()), kLethalCost);
+}
+
 TEST(ObstacleLayerTest, ACellIsAnObstacleOnceTwoFramesInARowSawIt) {
   ObstacleFixture f(/*confirm=*/2);
   f.layer->AddObservation(Frame(1.0, {{1.0, 0.0}, {0.0, 1.0}}));

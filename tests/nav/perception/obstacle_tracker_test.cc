@@ -129,6 +129,89 @@ TEST(ObstacleTrackerTest, AWalkingPersonLeavesAVacatedTrail) {
   EXPECT_TRUE(tracker.TakeVacated().empty());
 }
 
+// A camera whose view ends at bearing `edge` (rad, from the origin): the scan knows nothing
+// beyond it, and `points` beyond it are not seen.
+LaserScan ScanUpTo(double edge) {
+  LaserScan scan = Scan(true);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    if (scan.angle_min + static_cast<double>(i) * scan.angle_increment > edge) {
+      scan.ranges[i] = LaserScan::kUnknown;
+    }
+  }
+  return scan;
+}
+std::vector<Eigen::Vector2d> SeenUpTo(const std::vector<Eigen::Vector2d>& points, double edge) {
+  std::vector<Eigen::Vector2d> out;
+  for (const Eigen::Vector2d& p : points) {
+    if (std::atan2(p.y(), p.x()) <= edge) out.push_back(p);
+  }
+  return out;
+}
+// Whether some vacated disc covers p.
+bool Covered(const std::vector<VacatedDisc>& vacated, const Eigen::Vector2d& p) {
+  for (const VacatedDisc& d : vacated) {
+    if ((d.centre - p).norm() <= d.radius) return true;
+  }
+  return false;
+}
+
+TEST(ObstacleTrackerTest, WhatWasSeenOfAPersonWalkingOutOfViewIsVacatedToo) {
+  // Walking +y at 1 m/s, 3 m ahead, out through the view's edge at bearing 0: for a while only
+  // part of them is seen (the memory took that part in), then nothing.
+  ObstacleTracker tracker;
+  std::vector<VacatedDisc> vacated;
+  std::vector<Eigen::Vector2d> glimpses;  // what was seen of them while partly in view
+  for (int k = 0; k <= 45; ++k) {
+    const double t = 0.1 * k;
+    const Eigen::Vector2d centre(3.0, -1.5 + t);
+    const auto seen = SeenUpTo(PersonPoints(centre), 0.0);
+    if (centre.y() > -0.25 && !seen.empty())
+      glimpses.insert(glimpses.end(), seen.begin(), seen.end());
+    tracker.Update(At(t), seen, Pose2(), ScanUpTo(0.0));
+    for (const VacatedDisc& d : tracker.TakeVacated()) vacated.push_back(d);
+  }
+  ASSERT_FALSE(glimpses.empty());
+  for (const Eigen::Vector2d& p : glimpses) EXPECT_TRUE(Covered(vacated, p)) << p.transpose();
+}
+
+TEST(ObstacleTrackerTest, AFirstGlimpseAtTheEdgeOfTheViewIsTheirsOnceTheyAreTracked) {
+  // Walking -y into the view through its edge at bearing 0, then on across it.
+  ObstacleTracker tracker;
+  std::vector<VacatedDisc> vacated;
+  std::vector<Eigen::Vector2d> glimpses;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * k;
+    const Eigen::Vector2d centre(3.0, 0.3 - t);
+    const auto seen = SeenUpTo(PersonPoints(centre), 0.0);
+    if (centre.y() > 0.0 && !seen.empty())
+      glimpses.insert(glimpses.end(), seen.begin(), seen.end());
+    tracker.Update(At(t), seen, Pose2(), ScanUpTo(0.0));
+    for (const VacatedDisc& d : tracker.TakeVacated()) vacated.push_back(d);
+  }
+  ASSERT_FALSE(glimpses.empty());
+  for (const Eigen::Vector2d& p : glimpses) EXPECT_TRUE(Covered(vacated, p)) << p.transpose();
+}
+
+TEST(ObstacleTrackerTest, AWallStubCutByTheViewIsNoTrailOfSomeoneWalkingPast) {
+  // The stub of a wall at the view's edge, 0.7 m beside the line a person walks along.
+  ObstacleTracker tracker;
+  std::vector<VacatedDisc> vacated;
+  const Eigen::Vector2d stub(3.0, 0.05);
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * k;
+    std::vector<Eigen::Vector2d> points =
+        SeenUpTo({stub, stub + Eigen::Vector2d(0.05, 0.0), stub + Eigen::Vector2d(0.0, -0.05),
+                  stub + Eigen::Vector2d(0.05, 0.05)},
+                 0.0);
+    const auto person = SeenUpTo(PersonPoints({2.3, 0.3 - t}), 0.0);
+    points.insert(points.end(), person.begin(), person.end());
+    tracker.Update(At(t), points, Pose2(), ScanUpTo(0.0));
+    for (const VacatedDisc& d : tracker.TakeVacated()) vacated.push_back(d);
+  }
+  ASSERT_FALSE(vacated.empty());         // the person's trail is freed...
+  EXPECT_FALSE(Covered(vacated, stub));  // ... but not the wall beside it
+}
+
 TEST(ObstacleTrackerTest, SomethingStandingStillLeavesNoTrail) {
   ObstacleTracker tracker;
   for (int k = 0; k <= 40; ++k) {

@@ -157,6 +157,58 @@ TEST(LocalControllerLoopTest, ABlockedCorridorStopsWithBlockedStatus) {
   EXPECT_NEAR(chair.velocity.linear, 0.0, 1e-6);
 }
 
+TEST(LocalControllerLoopTest, DrivesOnWhenStartedNearerToAWallThanItsMargin) {
+  // A wall along the path nearer to the chair's side than footprint_padding (5 cm), not
+  // touching it: a leaf brushed past in a doorway. Every padded rollout starts in collision; the
+  // chair must still drive on (no nearer to the wall), not stand there blocked for good.
+  for (const double y : {-0.005, 0.01}) {  // a 5 cm and a 3.5 cm gap to the wall's cells
+    SCOPED_TRACE(y);
+    Scenario s{PolylinePath({{0, y}, {4, y}}, 0.0), Pose2(0, y, 0)};
+    for (double x = -1.0; x <= 5.0; x += 0.05) {
+      s.map.at(*s.map.WorldToCell({x, 0.375})) = costmap::kLethalCost;
+    }
+    ExpectArrivedCleanly(Drive(s), 0.05);
+  }
+}
+
+// The fastest the chair went while its base was within [x0, x1], driving a 2.2 m corridor
+// along y = 0 whose north wall has a doorway at [gap0, gap1] (none when gap0 >= gap1).
+double TopSpeedBetween(double x0, double x1, double gap0, double gap1) {
+  Costmap map = FreeMap();
+  for (double x = -3.0; x <= 11.5; x += 0.05) {
+    map.at(*map.WorldToCell({x, -1.1})) = costmap::kLethalCost;
+    if (x < gap0 || x > gap1) map.at(*map.WorldToCell({x, 1.1})) = costmap::kLethalCost;
+  }
+  LocalController controller(LocalControllerOptions{}, kChair);
+  controller.SetPath(PolylinePath({{0, 0}, {10, 0}}, 0.0));
+  ChairSim chair;
+  double top = 0;
+  for (int step = 0; step < 200; ++step) {
+    ControlInput in;
+    in.now = TimeFromSeconds(chair.time);
+    in.map_T_base = chair.pose;
+    in.velocity = chair.velocity;
+    in.local_costmap = &map;
+    chair.Command(controller.Step(in).command);
+    chair.Advance(0.1, [&](const Pose2& pose) {
+      if (pose.x() >= x0 && pose.x() <= x1) top = std::max(top, chair.velocity.linear);
+    });
+  }
+  return top;
+}
+
+TEST(LocalControllerLoopTest, PassesADoorwayBesideThePathSlowlyEnoughToStopForSomeone) {
+  const LocalControllerOptions o;
+  // From 1 m before the doorway's near edge until past it: someone may step out (the speed
+  // the drive follows lags the command by its latency and acceleration, a few cm/s).
+  const double doorway = TopSpeedBetween(4.0, 6.0, 5.0, 5.9);
+  EXPECT_LE(doorway, o.blind_edge_speed + 0.05);
+  // The same stretch of a plain corridor near cruising speed.
+  const double plain = TopSpeedBetween(4.0, 6.0, 0.0, 0.0);
+  EXPECT_GT(plain, 0.85);
+  EXPECT_LT(doorway, 0.75 * plain);
+}
+
 TEST(LocalControllerLoopTest, CopesWithTheFactoryControllersWorstLatency) {
   // 400 ms from command to wheels, compensated by a controller told so.
   LocalControllerOptions options;
