@@ -23,6 +23,10 @@ bool WheelOdometry::Update(const WheelTicks& ticks) {
   const double limit = 2.0 * chair_.max_speed * dt + 2.0 * per_tick;
   if (std::abs(dl) > limit || std::abs(dr) > limit) {
     ++rejected_;
+    ++jumps_;
+    // The jumped counts become the reference: a counter that jumped and counts on from there
+    // costs one sample, not every later one (which would each look like the same jump).
+    last_ = ticks;
     return false;
   }
   const double ds = 0.5 * (dl + dr);

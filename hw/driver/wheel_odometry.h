@@ -15,8 +15,9 @@ class WheelOdometry {
  public:
   explicit WheelOdometry(const nav::ChairModel& chair) : chair_(chair) {}
 
-  // Integrates a new sample. Returns false (and changes nothing) when the sample is older than
-  // the previous one or implies a wheel speed above twice the chair's top speed.
+  // Integrates a new sample. Returns false and leaves the estimate as it was when the sample is
+  // older than the previous one or implies a wheel speed above twice the chair's top speed (a
+  // jump: its counts become the reference the next sample is measured from).
   bool Update(const WheelTicks& ticks);
   // Sets the estimate back to the origin (keeps the last counts as reference).
   void Reset();
@@ -27,6 +28,7 @@ class WheelOdometry {
   double left_speed() const { return left_speed_; }
   double right_speed() const { return right_speed_; }
   int rejected_samples() const { return rejected_; }
+  int jumps() const { return jumps_; }  // samples refused as impossible jumps
 
  private:
   nav::ChairModel chair_;
@@ -35,6 +37,7 @@ class WheelOdometry {
   double left_speed_ = 0.0;
   double right_speed_ = 0.0;
   int rejected_ = 0;
+  int jumps_ = 0;
 };
 
 }  // namespace autochair::hw

@@ -62,6 +62,9 @@ class ChairDynamics {
   double right_speed() const { return wheel_speed_[1]; }  // m/s
   double linear_speed() const { return 0.5 * (wheel_speed_[0] + wheel_speed_[1]); }
   double latency_s() const { return latency_s_; }
+  // Fault injection (the latency swinging mid-run): commands sent from now on act after
+  // `latency_s`; ones already pending keep their time (the controller never reorders).
+  void set_latency_s(double latency_s) { latency_s_ = latency_s; }
   // Cumulative encoder counts (from wheel rotation, not ground travel: slip is invisible).
   WheelTicks ticks() const;
 

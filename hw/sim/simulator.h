@@ -75,6 +75,17 @@ class Simulator {
   const nav::ChairModel& chair() const { return chair_; }
   const DepthCamera& camera() const { return *camera_; }
   std::vector<SolidCylinder> PeopleAt(double t_s) const;
+
+  // Fault injection for lockstep tests (not thread-safe against an AsyncSimCamera):
+  // the factory controller's latency changes to `latency_s` for the commands sent from now on;
+  double controller_latency_s() const { return dynamics_.latency_s(); }
+  void SetControllerLatency(double latency_s) { dynamics_.set_latency_s(latency_s); }
+  // person `index` of the world (in its order) starts walking at `start_s` (simulated s since
+  // the start) instead of the world's start_s. Moving a start that has not come yet keeps the
+  // person's past unchanged: they stood at the first vertex.
+  void SetPersonStart(std::size_t index, double start_s) {
+    world_.people.at(index).start_s = start_s;
+  }
   // Wall time spent rendering frames, for the benchmark (ms per frame, in render order).
   const std::vector<double>& render_ms() const { return render_ms_; }
 

@@ -307,9 +307,16 @@ Response ApiServer::Readyz(const Request& request) const {
   const auto frame_age = age(s.frame ? std::optional<nav::Time>(s.frame->stamp) : std::nullopt);
   const bool camera_ok =
       ticking && s.camera_status.connected && !frame_age.is_null() && frame_age.get<double>() < 1.0;
-  check("camera", camera_ok ? "pass" : "fail",
-        camera_ok ? ""
-                  : (s.camera_status.detail.empty() ? "no recent frame" : s.camera_status.detail),
+  // Frames late enough for the safety gate to stop the chair, but not yet gone: a warning (the
+  // chair stands until they are fresh again), not a failure that takes the service out.
+  const bool camera_late = camera_ok && s.nav.gate_reason == "stale_camera";
+  check("camera",
+        camera_late ? "warn"
+        : camera_ok ? "pass"
+                    : "fail",
+        camera_late ? "camera frames late: the chair is stopped until they are fresh"
+        : camera_ok ? ""
+                    : (s.camera_status.detail.empty() ? "no recent frame" : s.camera_status.detail),
         frame_age);
   const bool drive_ok = ticking && s.drive_status.connected && s.drive_status.faults.empty();
   check("drive", drive_ok ? "pass" : "fail",

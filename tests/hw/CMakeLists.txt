@@ -17,6 +17,8 @@ autochair_gtest(hw_sim_tests unit sim/simulator_test.cc)
 target_link_libraries(hw_sim_tests PRIVATE hw_sim)
 
 autochair_gtest(hw_driver_tests unit
+  driver/encoder_monitor_test.cc
+  driver/frame_monitor_test.cc
   driver/wheel_odometry_test.cc
   driver/wheelchair_driver_test.cc
 )

@@ -15,13 +15,19 @@ void SimulatorStage::Step(const TickContext& tick, RuntimeState& state) {
 
 void SensorStage::Step(const TickContext& tick, RuntimeState& state) {
   if (auto frame = devices_->camera->Poll(tick.now)) {
-    state.frame = std::make_shared<const nav::RgbdFrame>(std::move(*frame));
+    if (frames_.Accept(*frame, state.frame.get())) {
+      state.frame = std::make_shared<const nav::RgbdFrame>(std::move(*frame));
+    }
   }
   state.camera_status = devices_->camera->status();
-  if (auto ticks = devices_->drive->PollTicks(tick.now)) {
-    if (odometry_.Update(*ticks)) state.odometry = odometry_.odometry();
-  }
+  if (!frames_.problem().empty()) state.camera_status.detail = frames_.problem();
+  const std::optional<hw::WheelTicks> ticks = devices_->drive->PollTicks(tick.now);
+  const int jumps = odometry_.jumps();
+  if (ticks && odometry_.Update(*ticks)) state.odometry = odometry_.odometry();
+  // state.joystick is what the drive stage sent last tick: the deflection in force now.
+  encoders_.Update(tick.now, state.joystick, ticks, odometry_.jumps() > jumps);
   state.drive_status = devices_->drive->status(tick.now);
+  encoders_.AddFaults(state.drive_status);
 }
 
 void DriveStage::Step(const TickContext& tick, RuntimeState& state) {

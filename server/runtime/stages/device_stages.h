@@ -2,6 +2,8 @@
 
 #include <memory>
 
+#include "hw/driver/encoder_monitor.h"
+#include "hw/driver/frame_monitor.h"
 #include "hw/driver/wheel_odometry.h"
 #include "hw/driver/wheelchair_driver.h"
 #include "server/runtime/devices.h"
@@ -20,11 +22,13 @@ class SimulatorStage final : public Stage {
   std::shared_ptr<Devices> devices_;
 };
 
-// Reads the camera and the encoders: the newest frame and the wheel odometry.
+// Reads the camera and the encoders: the newest frame and the wheel odometry. A frame that is
+// not new data (a frozen driver's repeat) is refused, so the newest frame ages and the gate
+// stops the chair; encoders that freeze while driven, or jump, add a drive fault.
 class SensorStage final : public Stage {
  public:
   SensorStage(std::shared_ptr<Devices> devices, const nav::ChairModel& chair)
-      : devices_(std::move(devices)), odometry_(chair) {}
+      : devices_(std::move(devices)), odometry_(chair), encoders_(chair) {}
   std::string_view name() const override { return "sensors"; }
   void Step(const TickContext& tick, RuntimeState& state) override;
   double left_speed() const { return odometry_.left_speed(); }
@@ -33,6 +37,8 @@ class SensorStage final : public Stage {
  private:
   std::shared_ptr<Devices> devices_;
   hw::WheelOdometry odometry_;
+  hw::FrameMonitor frames_;
+  hw::EncoderMonitor encoders_;
 };
 
 // Last stage of a tick: turns the gated velocity command into joystick deflections and sends

@@ -39,6 +39,21 @@ TEST(WheelOdometryTest, ImpossibleJumpsAndOldSamplesAreRejected) {
   EXPECT_EQ(odo.odometry().value.odom_T_base, nav::Pose2());
 }
 
+TEST(WheelOdometryTest, CountsThatJumpedAndCountOnAreMeasuredFromTheJump) {
+  nav::ChairModel chair;
+  WheelOdometry odo(chair);
+  const auto cm = static_cast<std::int64_t>(std::lround(0.01 / chair.metres_per_tick()));
+  ASSERT_TRUE(odo.Update(Ticks(0.0, 0, 0)));
+  EXPECT_FALSE(odo.Update(Ticks(0.1, 500000, 500000)));  // the counter jumped
+  EXPECT_EQ(odo.jumps(), 1);
+  // Counting on from there is motion again, not the same jump every time.
+  EXPECT_TRUE(odo.Update(Ticks(0.2, 500000 + cm, 500000 + cm)));
+  EXPECT_TRUE(odo.Update(Ticks(0.3, 500000 + 2 * cm, 500000 + 2 * cm)));
+  EXPECT_EQ(odo.jumps(), 1);
+  EXPECT_NEAR(odo.odometry().value.odom_T_base.x(), 0.02, 1e-3);
+  EXPECT_NEAR(odo.odometry().value.velocity.linear, 0.1, 1e-2);
+}
+
 // Drives a 2 m square (forward, turn in place) through the simulated chair with its latency,
 // slip and caster swing, and compares dead reckoning with the truth.
 TEST(WheelOdometryTest, SquarePathAgainstGroundTruth) {

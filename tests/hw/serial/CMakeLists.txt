@@ -1,6 +1,7 @@
 autochair_gtest(hw_serial_tests unit
   board_clock_test.cc
   fake_board.cc
+  heartbeat_test.cc
   protocol_test.cc
   serial_drive_test.cc
 )

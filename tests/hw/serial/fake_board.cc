@@ -86,6 +86,11 @@ void FakeBoard::Receive(SteadyTime now) {
 
 void FakeBoard::ApplyWatchdog(SteadyTime now) {
   const bool fresh = last_command_ && now - last_command_->at <= milliseconds(options_.watchdog_ms);
+  if (fresh) {
+    watchdog_expired_at_.reset();
+  } else if (last_command_ && !watchdog_expired_at_) {
+    watchdog_expired_at_ = now;
+  }
   output_.watchdog_expired = !fresh;
   // An active fault holds the output at neutral whatever the commands say.
   const bool apply = fresh && fault_.code == 0;
@@ -208,6 +213,11 @@ std::vector<ReceivedCommand> FakeBoard::commands() const {
 BoardOutput FakeBoard::output() const {
   std::lock_guard lock(mu_);
   return output_;
+}
+
+std::optional<SteadyTime> FakeBoard::watchdog_expired_at() const {
+  std::lock_guard lock(mu_);
+  return watchdog_expired_at_;
 }
 
 DecoderStats FakeBoard::rx_stats() const {

@@ -71,6 +71,9 @@ class FakeBoard {
   // Observations.
   std::vector<ReceivedCommand> commands() const;
   BoardOutput output() const;
+  // When the watchdog last expired (the output went neutral for want of a command), by the
+  // board's clock; nullopt while it has not expired since the first command.
+  std::optional<SteadyTime> watchdog_expired_at() const;
   DecoderStats rx_stats() const;
   std::uint64_t frames_sent() const;
 
@@ -98,6 +101,7 @@ class FakeBoard {
   std::vector<ReceivedCommand> commands_;
   std::optional<ReceivedCommand> last_command_;
   BoardOutput output_;
+  std::optional<SteadyTime> watchdog_expired_at_;
   bool silent_ = false;
   bool deaf_ = false;
   SteadyTime boot_;

@@ -44,6 +44,9 @@ class NavScenario {
   const RuntimeState& state() const { return runtime_.state(); }
   const hw::sim::Simulator& sim() const { return *devices_->simulator; }
   hw::sim::SimCamera& camera() { return dynamic_cast<hw::sim::SimCamera&>(*devices_->camera); }
+  // The devices the stages read each tick: a test may wrap one in a fault injector.
+  Devices& devices() { return *devices_; }
+  hw::sim::Simulator& mutable_sim() { return *devices_->simulator; }
   nav::Time now() const { return clock_.Now(); }
 
   void Post(Command c) { runtime_.Post(std::move(c)); }
