@@ -13,6 +13,8 @@ endif()
 
 option(AUTOCHAIR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUTOCHAIR_BUILD_TESTS "Build the tests and the benchmark tool" ON)
+# clang only, a build tree of its own: tests/fuzz/README.md (target fuzz_targets).
+option(AUTOCHAIR_FUZZ "Build the libFuzzer targets, every library instrumented (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror=return-type -Werror=switch)
 if(AUTOCHAIR_SANITIZE)
@@ -22,6 +24,7 @@ endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Embed.cmake)
+include(cmake/Fuzz.cmake)  # AUTOCHAIR_FUZZ: sanitizer flags for every library, the fuzz targets
 
 # Sources include each other by their path from the top: #include "nav/core/pose2.h".
 include_directories(${CMAKE_SOURCE_DIR})

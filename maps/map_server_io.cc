@@ -243,7 +243,9 @@ Result<GrayImage> DecodePgm(std::string_view bytes, const std::string& name) {
   const auto height = reader.NextNumber();
   const auto maxval = reader.NextNumber();
   if (!width || !height || !maxval) return bad("bad header (expected width, height and maxval)");
-  if (*width <= 0 || *height <= 0 || *width * *height > kMaxPixels) {
+  // Each side first: the product of two header numbers can overflow.
+  if (*width <= 0 || *height <= 0 || *width > kMaxPixels || *height > kMaxPixels ||
+      *width * *height > kMaxPixels) {
     return bad("bad header: image size " + std::to_string(*width) + " x " +
                std::to_string(*height));
   }

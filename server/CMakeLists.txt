@@ -17,6 +17,7 @@ add_library(server_core STATIC
   api/routes_system.cc
   api/telemetry.cc
   api/ws_hub.cc
+  api/ws_messages.cc
   app/app.cc
   app/calibrate_camera.cc
   app/data_dir.cc

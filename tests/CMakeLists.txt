@@ -1,5 +1,6 @@
 # Tests mirror the source tree. Labels: unit (pure code), integration (real processes and
-# sockets), lint (formatting, layering), package (the .deb and its systemd unit, tests/deploy).
+# sockets), lint (formatting, layering), package (the .deb and its systemd unit, tests/deploy),
+# fuzz (the libFuzzer targets, tests/fuzz).
 # `ctest` with no label runs them all.
 include(GoogleTest)
 
@@ -50,6 +51,7 @@ autochair_gtest(server_tests unit
   server/app/data_dir_test.cc
   server/config/config_test.cc
   server/config/options_json_test.cc
+  server/http/http_types_test.cc
   server/http/request_handler_test.cc
   server/http/tls_test.cc
   server/runtime/async_sim_camera_test.cc
@@ -77,11 +79,13 @@ autochair_gtest(server_doctor_tests unit server/app/doctor_test.cc hw/serial/fak
 target_link_libraries(server_doctor_tests PRIVATE server_core util)
 
 autochair_gtest(api_tests unit
+  server/api/api_error_test.cc
   server/api/api_handler_test.cc
   server/api/api_loopback_test.cc
   server/api/security_test.cc
   server/api/telemetry_test.cc
   server/api/ws_hub_test.cc
+  server/api/ws_messages_test.cc
 )
 target_link_libraries(api_tests PRIVATE server_core)
 
@@ -90,6 +94,8 @@ add_subdirectory(server/durability)
 
 autochair_gtest(nav_scenario_tests integration server/runtime/nav_scenarios_test.cc)
 target_link_libraries(nav_scenario_tests PRIVATE server_core)
+autochair_gtest(fault_injection_tests integration server/runtime/fault_injection_test.cc)
+target_link_libraries(fault_injection_tests PRIVATE server_core)
 
 autochair_gtest(bench_tests unit bench/bench_suite_test.cc)
 autochair_gtest(door_trial_tests integration bench/door_trials_test.cc)
@@ -124,6 +130,12 @@ add_test(NAME cli.autochaird COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/app
 add_test(NAME cli.autochair_bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_cli_test.sh
          $<TARGET_FILE:autochair-bench>)
 set_tests_properties(cli.autochaird cli.autochair_bench PROPERTIES LABELS integration TIMEOUT 120)
+
+# libFuzzer targets (tests/fuzz/README.md): a clang build tree of their own in build/fuzz, then
+# 20 s of fuzzing each; fails on any crash, leak or sanitizer report (label fuzz).
+add_test(NAME fuzz.short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20)
+set_tests_properties(fuzz.short PROPERTIES LABELS fuzz TIMEOUT 1800 RUN_SERIAL TRUE
+                     ENVIRONMENT "AUTOCHAIR_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
 
 add_test(NAME lint.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/check_format.sh
          ${CMAKE_SOURCE_DIR})

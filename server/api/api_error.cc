@@ -39,7 +39,11 @@ http::status HttpStatusFor(const nav::Status& status) {
 }
 
 Response JsonResponse(const Request& request, http::status code, const nlohmann::json& body) {
-  return MakeTextResponse(request, code, body.dump(), "application/json");
+  // Strings from the request (a percent-decoded query value) need not be UTF-8: U+FFFD, not a
+  // throw (server/http/http_types.cc, MakeErrorResponse).
+  return MakeTextResponse(request, code,
+                          body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                          "application/json");
 }
 
 Response ErrorResponse(const Request& request, const nav::Status& status) {

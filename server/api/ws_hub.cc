@@ -19,13 +19,6 @@ namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 using SteadyClock = std::chrono::steady_clock;
 
-const std::vector<std::string>& WsTopics() {
-  static const std::vector<std::string> topics = {"status",        "pose",     "path",     "scan",
-                                                  "local_costmap", "map",      "goal",     "door",
-                                                  "events",        "progress", "obstacles"};
-  return topics;
-}
-
 std::string WsEnvelope(const std::string& op, const nlohmann::json& id, const std::string& topic,
                        const nlohmann::json& msg) {
   nlohmann::json j = {{"op", op}};
@@ -150,38 +143,13 @@ class WsStreamSession final : public WsSession,
   }
 
   void HandleMessage(const std::string& text) {
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (!j.is_object() || !j.contains("op") || !j["op"].is_string()) {
-      return Error(nullptr, "invalid_json", "expected {\"op\", \"id\", \"topic\", \"msg\"}");
-    }
-    const nlohmann::json id = j.value("id", nlohmann::json(nullptr));
-    const std::string op = j["op"];
+    const WsClientMessage m = ParseWsClientMessage(text);
+    if (!m.status.ok()) return Error(m.id, m.status.code(), m.status.message());
+    const nlohmann::json& id = m.id;
+    const std::string& op = m.op;
     if (op == "ping") return Reply("pong", id, "", nlohmann::json::object());
-    if (op != "subscribe" && op != "unsubscribe") {
-      return Error(id, "invalid_argument", "unknown op '" + op + "'");
-    }
-    std::vector<std::string> topics;
-    if (j.contains("topic") && j["topic"].is_string()) topics.push_back(j["topic"]);
-    if (j.contains("topics") && j["topics"].is_array()) {
-      for (const auto& t : j["topics"]) {
-        if (t.is_string()) topics.push_back(t);
-      }
-    }
-    if (topics.empty()) return Error(id, "invalid_argument", "give a topic or topics");
-    for (const auto& t : topics) {
-      if (std::find(WsTopics().begin(), WsTopics().end(), t) == WsTopics().end()) {
-        return Error(id, "invalid_argument", "unknown topic '" + t + "'");
-      }
-    }
-    int throttle_ms = 0;
-    const nlohmann::json msg = j.value("msg", nlohmann::json::object());
-    if (msg.is_object() && msg.contains("throttle_ms")) {
-      if (!msg["throttle_ms"].is_number_integer() || msg["throttle_ms"].get<long long>() < 0 ||
-          msg["throttle_ms"].get<long long>() > 600000) {
-        return Error(id, "invalid_argument", "throttle_ms must be an integer within 0..600000");
-      }
-      throttle_ms = msg["throttle_ms"].get<int>();
-    }
+    const std::vector<std::string>& topics = m.topics;
+    const int throttle_ms = m.throttle_ms;
     for (const auto& t : topics) {
       if (op == "unsubscribe") {
         subs_.erase(t);

@@ -16,6 +16,7 @@
 #include "server/api/api_options.h"
 #include "server/api/metrics.h"
 #include "server/api/telemetry.h"
+#include "server/api/ws_messages.h"
 #include "server/http/http_types.h"
 #include "server/http/request_handler.h"
 #include "server/runtime/snapshot.h"
@@ -24,8 +25,6 @@
 namespace autochair::server::api {
 
 inline constexpr const char* kWsSubprotocol = "autochair.v1";
-// Topics a client may subscribe to.
-const std::vector<std::string>& WsTopics();
 
 // One message for clients: the serialized frame, shared by every client that gets it.
 struct WsFrame {

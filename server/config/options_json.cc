@@ -9,6 +9,14 @@ nav::Result<nlohmann::json> ParseJsonText(const std::string& text, const std::st
     // e.what() repeats the library's id; the byte offset is what a person needs.
     return nav::Status::Error("invalid_json",
                               source + ": not valid JSON near byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number too large for a double (1e999) is out_of_range, not a parse_error: without this
+    // it escaped and ended the process. Only the library's id is cut from its message.
+    const std::string what = e.what();
+    const auto bracket = what.find("] ");
+    return nav::Status::Error("invalid_json",
+                              source + ": not valid JSON: " +
+                                  (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 

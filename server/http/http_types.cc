@@ -19,7 +19,11 @@ Response MakeTextResponse(const Request& request, http::status status, std::stri
 Response MakeErrorResponse(const Request& request, http::status status, const std::string& code,
                            const std::string& message) {
   const nlohmann::json body = {{"error", {{"code", code}, {"message", message}}}};
-  return MakeTextResponse(request, status, body.dump(), "application/json");
+  // The message may quote the request (its path, a query value), which need not be UTF-8:
+  // such bytes become U+FFFD instead of a throw that no handler catches.
+  return MakeTextResponse(request, status,
+                          body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                          "application/json");
 }
 
 }  // namespace autochair::server

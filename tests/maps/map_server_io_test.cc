@@ -220,6 +220,19 @@ TEST_F(MapServerIoTest, BadImagesAreTyped) {
   EXPECT_EQ(code_for("").code(), "bad_map_image");
 }
 
+// Found by tests/fuzz (map_import, corpus/map_import/crash-size-overflow): sides whose product
+// overflows a long long (undefined behaviour) could pass the size check.
+TEST_F(MapServerIoTest, SidesWhoseProductOverflowsAreRefused) {
+  for (const std::string pgm :
+       {"P2\n254 2522222222222222222 205\n205 205\n", "P5\n4611686018427387904 4 255\n",
+        "P5\n3037000500 3037000500 255\n"}) {
+    const auto image = DecodePgm(pgm, "m.pgm");
+    ASSERT_FALSE(image.ok()) << pgm;
+    EXPECT_EQ(image.status().code(), "bad_map_image");
+    EXPECT_THAT(image.status().message(), HasSubstr("image size"));
+  }
+}
+
 TEST_F(MapServerIoTest, LoadsTheSharedMaps) {
   const fs::path maps = fs::path(AUTOCHAIR_SHARED_DATA_DIR) / "maps";
   if (!fs::exists(maps / "intel.yaml")) {

@@ -103,6 +103,17 @@ TEST(OptionsJsonTest, MalformedJsonSaysWhere) {
   EXPECT_THAT(s.message(), HasSubstr("test.json: not valid JSON near byte"));
 }
 
+// Found by tests/fuzz (config, corpus/config/crash-number-overflow): a number too large for a
+// double is the library's out_of_range, not a parse_error; it escaped and ended autochaird.
+TEST(OptionsJsonTest, NumberTooLargeIsMalformedJson) {
+  TestOptions o;
+  nav::Status s;
+  ASSERT_NO_THROW(s = Parse("{\"decimation\": 1e9999}", o));
+  EXPECT_EQ(s.code(), "invalid_json");
+  EXPECT_THAT(s.message(),
+              HasSubstr("test.json: not valid JSON: number overflow parsing '1e9999'"));
+}
+
 TEST(OptionsJsonTest, WriterEmitsEveryFieldAndRoundTrips) {
   TestOptions o;
   o.inner.gain = 2.0;
