@@ -317,6 +317,7 @@ class Client {
 
   bool DeleteMap() {
     std::optional<std::int64_t> victim;
+    std::string victim_name;
     {
       std::lock_guard<std::mutex> lock(m_.mutex);
       std::vector<std::int64_t> empty;
@@ -324,7 +325,10 @@ class Client {
         if (!map.imported && !map.delete_sent) empty.push_back(id);
       }
       victim = Pick(empty);
-      if (victim) m_.maps[*victim].delete_sent = true;
+      if (victim) {
+        m_.maps[*victim].delete_sent = true;
+        victim_name = m_.maps[*victim].name;
+      }
     }
     if (!victim) return CreateMap();
     const HttpResponse r = Http(port_, "DELETE", "/api/v1/maps/" + std::to_string(*victim), token_);
@@ -338,7 +342,9 @@ class Client {
       m_.maps[*victim].delete_sent = false;
       return true;
     }
-    m_.maps.erase(*victim);
+    // SQLite reuses a deleted row's id: another client's new map may hold it already.
+    auto it = m_.maps.find(*victim);
+    if (it != m_.maps.end() && it->second.name == victim_name) m_.maps.erase(it);
     ++m_.acknowledged;
     return true;
   }
@@ -416,8 +422,10 @@ class Client {
   int counter_ = 0;
 };
 
-// The database as the dead server left it, read with SQLite's C API (read-only: the next
-// start must find the WAL exactly as the kill left it).
+// The database as the dead server left it, read with SQLite's C API from a copy of its files:
+// after a kill the WAL's index needs recovering, which a read-only connection cannot do (it
+// may then miss the last committed transactions, which the restarted server does recover),
+// and the next start must find the originals exactly as the kill left them.
 struct Row {
   std::int64_t map = 0, number = 0;
   std::optional<std::int64_t> parent;
@@ -436,7 +444,7 @@ struct DiskState {
 class Db {
  public:
   explicit Db(const std::string& path) {
-    ok_ = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK;
+    ok_ = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK;
   }
   ~Db() { sqlite3_close_v2(db_); }
   bool ok() const { return ok_; }
@@ -487,7 +495,13 @@ class KillTest : public ::testing::Test {
                   name == "autochair.db-shm")
           << "stray file in the data folder: " << name;
     }
-    Db db((data_ / "autochair.db").string());
+    const fs::path copy = work_ / "check";
+    fs::remove_all(copy);
+    fs::create_directories(copy);
+    for (const char* name : {"autochair.db", "autochair.db-wal", "autochair.db-shm"}) {
+      if (fs::exists(data_ / name)) fs::copy_file(data_ / name, copy / name);
+    }
+    Db db((copy / "autochair.db").string());
     ASSERT_TRUE(db.ok()) << db.error();
     std::vector<std::string> integrity;
     ASSERT_TRUE(db.Query("PRAGMA integrity_check",
